@@ -1,0 +1,1 @@
+"""Versioned dataset store: schemas, manifests, build, verify, load."""

@@ -1,0 +1,37 @@
+"""Exceptions of the dataset store. Each message names the thing, what was expected and the fix."""
+
+from __future__ import annotations
+
+
+class DatasetError(Exception):
+    """Base class of every dataset-store error (a user-facing problem, not a bug)."""
+
+
+class DatasetNotFoundError(DatasetError):
+    """A dataset name or version does not exist in the store."""
+
+
+class DatasetExistsError(DatasetError):
+    """A version that already exists was written again (versions are immutable)."""
+
+
+class DatasetSchemaError(DatasetError):
+    """A table or file does not match the dataset's schema."""
+
+
+class DatasetFormatError(DatasetError):
+    """``meta/info.json`` is missing, unreadable or written in another format version."""
+
+
+class DatasetIntegrityError(DatasetError):
+    """A file's checksum, size or row count differs from the manifest.
+
+    Attributes
+    ----------
+    path : str
+        The offending file.
+    """
+
+    def __init__(self, message: str, path: str):
+        super().__init__(message)
+        self.path = path

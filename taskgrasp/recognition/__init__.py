@@ -1,0 +1,1 @@
+"""Grasp-type recognition: glove data, LPP, Hausdorff kNN, baselines."""
