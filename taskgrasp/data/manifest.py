@@ -11,6 +11,7 @@ from typing import Any
 import pyarrow as pa
 
 from .errors import DatasetFormatError
+from .refs import Version
 
 #: Layout/format version of ``info.json`` written by this taskgrasp. Bump on incompatible change.
 FORMAT_VERSION = 1
@@ -71,9 +72,7 @@ class FileEntry:
 def schema_to_json(schema: pa.Schema) -> dict[str, Any]:
     """A readable description of ``schema`` plus its exact Arrow IPC serialisation."""
     return {
-        "fields": [
-            {"name": f.name, "type": str(f.type), "nullable": f.nullable} for f in schema
-        ],
+        "fields": [{"name": f.name, "type": str(f.type), "nullable": f.nullable} for f in schema],
         "arrow_ipc_base64": base64.b64encode(schema.serialize().to_pybytes()).decode("ascii"),
     }
 
@@ -120,6 +119,11 @@ class Manifest:
     def ref(self) -> str:
         """``name@version``."""
         return f"{self.name}@{self.version}"
+
+    @property
+    def version_obj(self) -> Version:
+        """The version as a :class:`~taskgrasp.data.refs.Version`."""
+        return Version.parse(self.version)
 
     @property
     def data_bytes(self) -> int:

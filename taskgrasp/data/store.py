@@ -253,8 +253,8 @@ class DatasetStore:
             meta_files = []
             if card is not None:
                 meta_files.append(self._write_bytes(staging, "meta/README.md", card.encode()))
-            provenance = provenance if provenance.created_at else replace(
-                provenance, created_at=_utc_now()
+            provenance = (
+                provenance if provenance.created_at else replace(provenance, created_at=_utc_now())
             )
             manifest = Manifest(
                 name=name,

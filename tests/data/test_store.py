@@ -63,9 +63,7 @@ def test_digest_stable_across_rebuilds_and_sensitive_to_content(tmp_path, glove_
     a = write(DatasetStore(tmp_path / "a"), glove_table)
     b = write(DatasetStore(tmp_path / "b"), glove_table)
     assert a.digest == b.digest
-    changed = glove_table.set_column(
-        6, "time_s", pa.array(glove_table["time_s"].to_numpy() + 1e-9)
-    )
+    changed = glove_table.set_column(6, "time_s", pa.array(glove_table["time_s"].to_numpy() + 1e-9))
     c = write(DatasetStore(tmp_path / "c"), changed)
     assert c.digest != a.digest
 

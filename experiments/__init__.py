@@ -1,0 +1,1 @@
+"""Hydra entry points of taskgrasp's experiments: ``taskgrasp run <name>``."""

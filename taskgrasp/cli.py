@@ -1,0 +1,350 @@
+"""The ``taskgrasp`` command: dataset management and experiment runs.
+
+User mistakes (a wrong name, a damaged file, a bad option) end in one line on stderr that says
+what is wrong and how to fix it, and a non-zero exit code; never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+from pathlib import Path
+
+from tabulate import tabulate
+
+from taskgrasp import paths
+from taskgrasp.data.errors import DatasetError
+from taskgrasp.data.refs import DatasetRef
+
+#: Exit codes: 1 = a dataset failed verification or a run failed, 2 = a usage/input error.
+EXIT_FAILED, EXIT_USAGE = 1, 2
+
+
+class UsageError(Exception):
+    """A mistake in the command line or a config; the message says how to fix it."""
+
+
+def _store(args):
+    from taskgrasp.data.store import DatasetStore
+
+    return DatasetStore(args.root)
+
+
+# -- datasets ------------------------------------------------------------------------------
+
+
+def cmd_list(args) -> int:
+    store = _store(args)
+    rows = []
+    for name in store.names():
+        for version in store.versions(name):
+            m = store.manifest(DatasetRef(name, version))
+            rows.append(
+                [
+                    m.ref,
+                    m.kind,
+                    m.provenance.source,
+                    m.num_rows,
+                    f"{m.data_bytes / 1e6:.2f}",
+                    m.digest[:12],
+                    m.provenance.created_at,
+                ]
+            )
+    if not rows:
+        recipes = ", ".join(sorted(p.stem for p in (paths.conf_dir() / "dataset").glob("*.yaml")))
+        print(
+            f"no datasets in {store.uri}; build one with: taskgrasp datasets build NAME "
+            f"(recipes: {recipes})"
+        )
+        return 0
+    print(tabulate(rows, headers=["dataset", "kind", "source", "rows", "MB", "digest", "created"]))
+    return 0
+
+
+def cmd_show(args) -> int:
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    store = _store(args)
+    manifest = store.manifest(args.ref)
+    p = manifest.provenance
+    print(f"{manifest.ref}  (kind {manifest.kind}, format {manifest.format_version})")
+    print(
+        f"source: {p.source}"
+        + ("  -- SYNTHETIC data, not a recording" if p.source == "synthetic" else "")
+    )
+    print(
+        f"rows: {manifest.num_rows}  files: {len(manifest.data_files)}  "
+        f"size: {manifest.data_bytes / 1e6:.2f} MB  digest: {manifest.digest}"
+    )
+    print(
+        f"generator: {p.generator}  seed: {p.seed}  commit: {p.code_commit}  "
+        f"licence: {p.licence}  created: {p.created_at}"
+    )
+    if p.config:
+        print("config: " + ", ".join(f"{k}={v}" for k, v in sorted(p.config.items())))
+    text_columns = [f.name for f in manifest.schema if pa.types.is_string(f.type)]
+    table = store.load(manifest.ref, columns=text_columns) if text_columns else None
+    rows = []
+    for f in manifest.schema:
+        distinct = len(pc.unique(table[f.name])) if f.name in text_columns else ""
+        rows.append([f.name, str(f.type), "yes" if f.nullable else "no", distinct])
+    print(tabulate(rows, headers=["column", "type", "nullable", "distinct values"]))
+    return 0
+
+
+def cmd_verify(args) -> int:
+    store = _store(args)
+    try:
+        manifest = store.verify(args.ref)
+    except DatasetError as err:
+        print(f"taskgrasp: verify FAILED: {err}", file=sys.stderr)
+        return EXIT_FAILED
+    print(
+        f"{manifest.ref}: OK ({len(manifest.data_files)} data files, {manifest.num_rows} rows, "
+        f"digest {manifest.digest})"
+    )
+    return 0
+
+
+def load_recipe(name: str, version: str | None, overrides: list[str]):
+    """Compose ``conf/dataset/<name>.yaml`` with dotted ``key=value`` overrides."""
+    from omegaconf import OmegaConf
+    from omegaconf.errors import OmegaConfBaseException
+
+    from taskgrasp.data.recipes import DatasetRecipe
+
+    path = paths.conf_dir() / "dataset" / f"{name}.yaml"
+    if not path.is_file():
+        known = ", ".join(sorted(p.stem for p in path.parent.glob("*.yaml"))) or "none"
+        raise UsageError(f"no recipe {path}; recipes in conf/dataset/: {known}")
+    try:
+        config = OmegaConf.merge(OmegaConf.load(path), OmegaConf.from_dotlist(overrides))
+        data = OmegaConf.to_container(config, resolve=True)
+    except OmegaConfBaseException as err:
+        raise UsageError(f"{path}: {err}".replace("\n", " ")) from None
+    if version is not None:
+        data["version"] = version
+    if data.get("card") and not Path(data["card"]).is_absolute():
+        data["card"] = str(paths.project_root() / data["card"])
+    try:
+        return DatasetRecipe.from_dict(data)
+    except ValueError as err:
+        raise UsageError(f"{path}: {err}") from None
+
+
+def cmd_build(args) -> int:
+    import time
+
+    from taskgrasp.data.recipes import build_dataset
+
+    recipe = load_recipe(args.name, args.version, args.overrides)
+    store = _store(args)
+    ref = f"{recipe.name}@{recipe.version}"
+    if args.exist_ok and recipe.version in {str(v) for v in store.versions(recipe.name)}:
+        manifest = store.verify(ref)
+        p = manifest.provenance
+        same = (p.generator, p.config, p.seed) == (recipe.builder, recipe.params, recipe.seed)
+        if not same:
+            raise UsageError(
+                f"{ref} exists but was built from another recipe (builder {p.generator}, seed "
+                f"{p.seed}, config {p.config}); give the new recipe a new --version"
+            )
+        print(f"{ref}: up to date and verified (digest {manifest.digest[:12]})")
+        return 0
+    start = time.perf_counter()
+    manifest = build_dataset(store, recipe, code_commit=paths.code_commit())
+    print(
+        f"built {manifest.ref}: {manifest.num_rows} rows, {manifest.data_bytes / 1e6:.2f} MB, "
+        f"source {manifest.provenance.source}, digest {manifest.digest} "
+        f"in {time.perf_counter() - start:.1f} s"
+    )
+    return 0
+
+
+def cmd_import_glove(args) -> int:
+    from taskgrasp.data.manifest import Provenance
+    from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
+
+    folder = Path(args.dir)
+    if not folder.is_dir():
+        raise UsageError(f"{folder} is not a folder; give the folder that holds the CSV files")
+    columns = None
+    if args.sensor_columns:
+        items = [c.strip() for c in args.sensor_columns.split(",") if c.strip()]
+        columns = tuple(int(c) for c in items) if all(c.isdigit() for c in items) else tuple(items)
+    try:
+        options = GloveCsvOptions(
+            label_from=args.label_from,
+            label_column=args.label_column,
+            sensor_columns=columns,
+            raw_range=tuple(args.raw_range) if args.raw_range else None,
+            time_column=args.time_column,
+            input_rate_hz=args.input_rate_hz,
+            rate_hz=args.rate_hz,
+            subject_column=args.subject_column,
+            object_column=args.object_column,
+            trial_column=args.trial_column,
+            filename_pattern=args.filename_pattern,
+            on_error=args.on_error,
+        )
+        result = import_glove_csv(folder, options)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    for path, reason in result.skipped:
+        print(f"skipped {path}: {reason}", file=sys.stderr)
+    store = _store(args)
+    provenance = Provenance(
+        generator="import-glove",
+        source=args.source,
+        config={
+            "folder": str(folder.resolve()),
+            **{k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(options).items()},
+        },
+        code_commit=paths.code_commit(),
+        licence=args.licence,
+    )
+    card = (
+        Path(args.card).read_text(encoding="utf-8")
+        if args.card
+        else (
+            f"# {args.name}\n\nGlove trajectories imported from {folder.resolve()} "
+            f"({len(result.imported)} files, {len(result.skipped)} skipped); source: {args.source}."
+            "\nSchema: see datasets/glove_trajectories/README.md.\n"
+        )
+    )
+    manifest = store.write(
+        args.name,
+        args.version,
+        result.table,
+        kind="glove_trajectories",
+        provenance=provenance,
+        card=card,
+    )
+    print(
+        f"imported {len(result.imported)} files ({len(result.skipped)} skipped) as "
+        f"{manifest.ref}: {manifest.num_rows} frames, digest {manifest.digest[:12]}"
+    )
+    return 0
+
+
+# -- experiments ---------------------------------------------------------------------------
+
+
+def experiment_names() -> list[str]:
+    """Experiments are the modules ``experiments/<name>.py`` not starting with ``_``."""
+    folder = paths.project_root() / "experiments"
+    return sorted(p.stem for p in folder.glob("*.py") if not p.stem.startswith("_"))
+
+
+def cmd_run(args) -> int:
+    names = experiment_names()
+    if args.experiment not in names:
+        raise UsageError(
+            f"no experiment {args.experiment!r}; experiments: {', '.join(names) or 'none'}"
+        )
+    command = [sys.executable, "-m", f"experiments.{args.experiment}", *args.overrides]
+    return subprocess.run(command, cwd=paths.project_root()).returncode
+
+
+# -- parser --------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="taskgrasp", description="Task-oriented grasp planning: datasets and experiments."
+    )
+    parser.add_argument(
+        "--root",
+        default=paths.datasets_root(),
+        help="dataset store: a folder or pyarrow URI (default: $TASKGRASP_DATASETS or "
+        "<project>/datasets)",
+    )
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    datasets = commands.add_parser("datasets", help="list, show, build, verify, import datasets")
+    ds = datasets.add_subparsers(dest="action", required=True)
+    ds.add_parser("list", help="every dataset version in the store").set_defaults(func=cmd_list)
+    show = ds.add_parser("show", help="schema, counts and provenance of NAME[@VERSION]")
+    show.add_argument("ref", metavar="NAME[@VERSION]")
+    show.set_defaults(func=cmd_show)
+    verify = ds.add_parser("verify", help="check every checksum and the schema of a version")
+    verify.add_argument("ref", metavar="NAME@VERSION")
+    verify.set_defaults(func=cmd_verify)
+    build = ds.add_parser("build", help="build a version from its recipe in conf/dataset/")
+    build.add_argument("name")
+    build.add_argument("--version", help="build this version instead of the recipe's")
+    build.add_argument(
+        "--exist-ok",
+        action="store_true",
+        help="if the version exists and was built from this recipe, verify it and succeed",
+    )
+    build.add_argument(
+        "overrides",
+        nargs="*",
+        metavar="KEY=VALUE",
+        help="recipe overrides, e.g. params.n_trials=3 seed=7",
+    )
+    build.set_defaults(func=cmd_build)
+
+    glove = ds.add_parser("import-glove", help="import a folder of glove CSV recordings")
+    glove.add_argument("dir")
+    glove.add_argument("--name", required=True, help="dataset name of the new version")
+    glove.add_argument("--version", default="1.0.0")
+    glove.add_argument("--label-from", choices=["folder", "column"], default="folder")
+    glove.add_argument("--label-column", default="grasp_type")
+    glove.add_argument("--sensor-columns", help="14 comma-separated names or 0-based indices")
+    glove.add_argument(
+        "--raw-range",
+        nargs=2,
+        type=float,
+        metavar=("LO", "HI"),
+        help="raw sensor range normalised to 0..1, e.g. 0 4095",
+    )
+    glove.add_argument("--time-column", help="column of time stamps in seconds")
+    glove.add_argument(
+        "--input-rate-hz",
+        type=float,
+        default=100.0,
+        help="sampling rate of files without a time column",
+    )
+    glove.add_argument("--rate-hz", type=float, default=100.0, help="rate to resample to")
+    glove.add_argument("--subject-column")
+    glove.add_argument("--object-column")
+    glove.add_argument("--trial-column")
+    glove.add_argument(
+        "--filename-pattern", help="regex with groups subject/object/grasp_type/trial"
+    )
+    glove.add_argument("--on-error", choices=["skip", "reject"], default="reject")
+    glove.add_argument("--source", choices=["recorded", "imported"], default="recorded")
+    glove.add_argument("--licence", help="licence of the recordings")
+    glove.add_argument("--card", help="Markdown dataset card to store with the version")
+    glove.set_defaults(func=cmd_import_glove)
+
+    run = commands.add_parser("run", help="run experiments/<EXPERIMENT>.py with Hydra overrides")
+    run.add_argument("experiment")
+    run.add_argument(
+        "overrides",
+        nargs=argparse.REMAINDER,
+        help="Hydra overrides, e.g. seed=3, or --multirun seed=1,2,3,4",
+    )
+    run.set_defaults(func=cmd_run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``taskgrasp`` command; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (UsageError, DatasetError, ValueError) as err:
+        print(f"taskgrasp: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("taskgrasp: interrupted; nothing was published", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
