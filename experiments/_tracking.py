@@ -154,7 +154,12 @@ class TrackedRun:
         mlflow.log_metrics({k: float(v) for k, v in metrics.items()})
 
     def log_table(self, frame, name: str) -> None:
-        """Log a pandas DataFrame as ``tables/<name>.csv`` (the report reads it back)."""
+        """Log a pandas DataFrame as ``tables/<name>.csv`` (the report reads it back).
+
+        A named index (e.g. ``grasp_type``) becomes the first column.
+        """
+        if frame.index.name is not None:
+            frame = frame.reset_index()
         buffer = io.StringIO()
         frame.to_csv(buffer, index=False)
         mlflow.log_text(buffer.getvalue(), f"tables/{name}.csv")

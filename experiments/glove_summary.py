@@ -25,7 +25,7 @@ def main(cfg: DictConfig) -> None:
         run.log_metrics(
             {
                 "frames": table.num_rows,
-                "trajectories": int(summary["trajectories"].sum()),
+                "trajectories": int(summary["n_trajectories"].sum()),
                 "grasp_types": len(summary),
             }
         )

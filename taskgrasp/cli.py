@@ -14,7 +14,7 @@ from pathlib import Path
 from tabulate import tabulate
 
 from taskgrasp import paths
-from taskgrasp.data.errors import DatasetError
+from taskgrasp.data.errors import DatasetError, DatasetExistsError
 from taskgrasp.data.refs import DatasetRef
 
 #: Exit codes: 1 = a dataset failed verification or a run failed, 2 = a usage/input error.
@@ -126,8 +126,11 @@ def load_recipe(name: str, version: str | None, overrides: list[str]):
         raise UsageError(f"{path}: {err}".replace("\n", " ")) from None
     if version is not None:
         data["version"] = version
-    if data.get("card") and not Path(data["card"]).is_absolute():
-        data["card"] = str(paths.project_root() / data["card"])
+    if data.get("card"):
+        card = Path(data["card"])
+        data["card"] = str(card if card.is_absolute() else paths.project_root() / card)
+        if not Path(data["card"]).is_file():
+            raise UsageError(f"{path}: the dataset card {data['card']} does not exist")
     try:
         return DatasetRecipe.from_dict(data)
     except ValueError as err:
@@ -142,7 +145,8 @@ def cmd_build(args) -> int:
     recipe = load_recipe(args.name, args.version, args.overrides)
     store = _store(args)
     ref = f"{recipe.name}@{recipe.version}"
-    if args.exist_ok and recipe.version in {str(v) for v in store.versions(recipe.name)}:
+    exists = recipe.version in {str(v) for v in store.versions(recipe.name)}
+    if exists and args.exist_ok:
         manifest = store.verify(ref)
         p = manifest.provenance
         same = (p.generator, p.config, p.seed) == (recipe.builder, recipe.params, recipe.seed)
@@ -153,6 +157,11 @@ def cmd_build(args) -> int:
             )
         print(f"{ref}: up to date and verified (digest {manifest.digest[:12]})")
         return 0
+    if exists:
+        raise DatasetExistsError(
+            f"{ref} already exists; versions are immutable. Build a new version with "
+            f"--version, or pass --exist-ok to verify the existing one"
+        )
     start = time.perf_counter()
     manifest = build_dataset(store, recipe, code_commit=paths.code_commit())
     print(

@@ -1,0 +1,48 @@
+# taskgrasp: `make reproduce` runs the main job, `make test` runs the tests.
+# Both first create/refresh the local virtual environment .venv from pyproject.toml and the
+# pinned versions in requirements.lock, so on a fresh machine they are all the set-up.
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+MLFLOW_DB := $(CURDIR)/mlruns/mlflow.db
+
+.PHONY: venv test reproduce report ui lint lock clean-outputs
+
+$(STAMP): pyproject.toml requirements.lock
+	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "taskgrasp needs Python >= 3.11, found " + sys.version' 
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet --constraint requirements.lock --editable '.[dev]'
+	@touch $(STAMP)
+
+venv: $(STAMP)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+# The main job on the embedded defaults: build the default datasets (or verify them when
+# they exist), run the default experiments, then rebuild the report from the MLflow runs.
+reproduce: $(STAMP)
+	$(BIN)/taskgrasp datasets build glove_trajectories --exist-ok
+	$(BIN)/taskgrasp run glove_summary
+	$(BIN)/taskgrasp run benchmark_datasets
+	$(BIN)/python -m reports.build
+
+report: $(STAMP)
+	$(BIN)/python -m reports.build
+
+ui: $(STAMP)
+	$(BIN)/mlflow ui --backend-store-uri sqlite:///$(MLFLOW_DB) --port 5000
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+# Re-pin the dependency versions after changing pyproject.toml.
+lock: $(STAMP)
+	$(BIN)/python -m pip freeze --exclude-editable | grep -v '^taskgrasp' > requirements.lock
+
+clean-outputs:
+	rm -rf outputs multirun reports/out

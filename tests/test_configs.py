@@ -1,0 +1,54 @@
+"""Every config in conf/ composes, and every experiment's primary config composes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from taskgrasp import paths
+from taskgrasp.data.recipes import DatasetRecipe
+
+CONF = paths.conf_dir()
+GROUP_FILES = sorted(
+    p
+    for p in CONF.rglob("*.yaml")
+    if p.parent != CONF and p.relative_to(CONF).parts[0] not in ("experiment", "local")
+)
+EXPERIMENTS = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml"))
+
+
+def test_every_experiment_has_a_config_and_an_entry_point():
+    scripts = sorted(p.stem for p in (paths.project_root() / "experiments").glob("[!_]*.py"))
+    assert scripts == EXPERIMENTS
+
+
+@pytest.mark.parametrize("name", EXPERIMENTS)
+def test_experiment_config_composes(name):
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose(f"experiment/{name}", return_hydra_config=True)
+    assert cfg.experiment.name == name
+    assert cfg.hydra.launcher.n_jobs == 2
+    raw = OmegaConf.to_container(cfg.hydra, resolve=False)
+    assert "%f" in raw["run"]["dir"] and "%f" in raw["sweep"]["dir"]
+    OmegaConf.to_container(cfg, resolve=False)  # the whole config is well-formed
+
+
+@pytest.mark.parametrize("path", GROUP_FILES, ids=lambda p: str(p.relative_to(CONF)))
+def test_every_group_option_composes_into_an_experiment(path):
+    group = path.parent.relative_to(CONF).as_posix()
+    override = f"{group}={path.stem}"
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("experiment/glove_summary", overrides=[override], return_hydra_config=True)
+    node = OmegaConf.select(cfg, group.replace("/", "."))
+    assert node is not None and len(node) > 0
+
+
+@pytest.mark.parametrize("path", sorted((CONF / "dataset").glob("*.yaml")), ids=lambda p: p.stem)
+def test_dataset_recipes_are_valid(path: Path):
+    data = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
+    recipe = DatasetRecipe.from_dict(data)
+    assert recipe.name == path.stem
+    assert (paths.project_root() / recipe.card).is_file()

@@ -1,0 +1,110 @@
+"""Experiments end to end: Hydra sweeps on the joblib launcher, MLflow runs, the report.
+
+These run the real entry points in subprocesses against a temporary dataset store and a
+temporary SQLite MLflow store, so the project's own stores are never touched.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import mlflow
+import pytest
+
+from taskgrasp import paths
+from taskgrasp.data.manifest import Provenance
+from taskgrasp.data.store import DatasetStore
+
+pytestmark = pytest.mark.slow
+NAME = "glove_trajectories"
+
+
+@pytest.fixture
+def env(tmp_path, glove_table):
+    store = DatasetStore(tmp_path / "datasets")
+    manifest = store.write(
+        NAME, "1.0.0", glove_table, kind=NAME, provenance=Provenance("test", "synthetic")
+    )
+    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
+    variables = dict(
+        os.environ, TASKGRASP_DATASETS=str(tmp_path / "datasets"), MLFLOW_TRACKING_URI=uri
+    )
+    mlflow.set_tracking_uri(uri)
+    return {"vars": variables, "tmp": tmp_path, "digest": manifest.digest, "uri": uri}
+
+
+def run_experiment(env, name, *overrides):
+    tmp = env["tmp"]
+    command = [
+        sys.executable,
+        "-m",
+        f"experiments.{name}",
+        *overrides,
+        f"hydra.run.dir={tmp}/outputs/run",
+        f"hydra.sweep.dir={tmp}/multirun",
+    ]
+    proc = subprocess.run(
+        command,
+        cwd=paths.project_root(),
+        env=env["vars"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    return proc
+
+
+def test_joblib_sweep_gives_one_parent_and_four_children(env):
+    proc = run_experiment(env, "glove_summary", "--multirun", "summary.max_per_type=1,2,3,4")
+    assert "Joblib.Parallel(n_jobs=2" in proc.stdout + proc.stderr
+    runs = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
+    parents = [r for r in runs if r.data.tags.get("taskgrasp.sweep") == "parent"]
+    children = [r for r in runs if r.data.tags.get("taskgrasp.sweep") == "child"]
+    assert len(runs) == 5 and len(parents) == 1 and len(children) == 4
+    parent_id = parents[0].info.run_id
+    assert parents[0].info.status == "FINISHED"
+    assert {r.data.tags["mlflow.parentRunId"] for r in children} == {parent_id}
+    assert sorted(r.data.params["summary.max_per_type"] for r in children) == ["1", "2", "3", "4"]
+    for child in children:
+        assert child.info.status == "FINISHED"
+        params = child.data.params
+        assert params["dataset.params.n_subjects"] == "4"
+        assert params["summary.sensors"].startswith('["thumb_mp"')
+        assert child.data.tags[f"taskgrasp.dataset.{NAME}"] == f"{NAME}@1.0.0"
+        assert child.data.tags[f"taskgrasp.dataset.{NAME}.digest"] == env["digest"]
+        assert child.data.tags["taskgrasp.data_source"] == "synthetic"
+        inputs = child.inputs.dataset_inputs
+        assert len(inputs) == 1
+        assert inputs[0].dataset.name == f"{NAME}@1.0.0"
+        assert inputs[0].dataset.digest == env["digest"][:36]
+        artifacts = {a.path for a in mlflow.MlflowClient().list_artifacts(child.info.run_id)}
+        assert {"config", "tables", "figures"} <= artifacts
+        assert child.data.metrics["trajectories"] == 6
+
+
+def test_single_runs_and_report(env, tmp_path):
+    run_experiment(env, "glove_summary")
+    proc = run_experiment(
+        env,
+        "benchmark_datasets",
+        "benchmark.builds=1",
+        "benchmark.repeats=2",
+        "dataset.params.n_trials=1",
+        "dataset.params.n_subjects=1",
+    )
+    assert "load with verification / bare read" in proc.stdout
+    from reports.build import build_report
+
+    md_path, html_path = build_report(tmp_path / "report", env["uri"])
+    markdown = md_path.read_text()
+    assert "## Glove grasp trajectories (dataset summary)" in markdown
+    assert "SYNTHETIC data made by taskgrasp's generator" in markdown
+    assert "| large_wrap" in markdown and "| tripod" in markdown  # the summary table rows
+    assert "load with verification / bare read" in markdown
+    figures = list((tmp_path / "report" / "figures").glob("*.png"))
+    assert len(figures) == 1 and figures[0].stat().st_size > 10_000
+    page = html_path.read_text()
+    assert page.count("data:image/png;base64,") == 1 and "<table" in page
