@@ -3,8 +3,9 @@
 - Tracking store: ``tracking.uri`` from the config, else ``$MLFLOW_TRACKING_URI``, else the
   project's SQLite store ``<project>/mlruns/mlflow.db`` (artifacts in ``mlruns/artifacts``).
 - A multirun is one parent run (made by :class:`MlflowSweepCallback` in the launching process)
-  with one child run per job; the parent's id reaches the jobs through the environment, which
-  joblib's worker processes inherit.
+  with one child run per job. The parent's id reaches the jobs through the environment (which
+  joblib's worker processes inherit) and a file in the sweep folder (for launchers whose
+  workers start elsewhere but share the filesystem, as on SLURM or a Ray cluster).
 - Every run logs the resolved config as flattened params and as YAML, tags for the experiment,
   the code commit and each dataset used (name@version, digest, source), and its datasets as
   run inputs carrying the manifest's digest.
@@ -30,8 +31,10 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from taskgrasp import paths
+from taskgrasp.data.errors import DatasetError
 
 PARENT_RUN_ENV = "TASKGRASP_MLFLOW_PARENT_RUN_ID"
+PARENT_RUN_FILE = ".mlflow_parent_run_id"
 _MAX_PARAM_VALUE = 6000  # MLflow's limit on a param value
 
 
@@ -106,6 +109,9 @@ class MlflowSweepCallback(Callback):
         client.log_param(run.info.run_id, "sweep.overrides", " ".join(overrides)[:6000])
         self._parent = run.info.run_id
         os.environ[PARENT_RUN_ENV] = self._parent
+        sweep_dir = Path(config.hydra.sweep.dir)
+        sweep_dir.mkdir(parents=True, exist_ok=True)
+        (sweep_dir / PARENT_RUN_FILE).write_text(self._parent)
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         if self._parent is not None:
@@ -173,6 +179,13 @@ class TrackedRun:
         mlflow.log_text(text, name)
 
 
+def _parent_run_id(hydra_cfg) -> str | None:
+    if os.environ.get(PARENT_RUN_ENV):
+        return os.environ[PARENT_RUN_ENV]
+    marker = Path(hydra_cfg.sweep.dir) / PARENT_RUN_FILE
+    return marker.read_text().strip() if marker.is_file() else None
+
+
 @contextlib.contextmanager
 def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
     """Start the MLflow run of one Hydra job (a child of the sweep's parent in a multirun)."""
@@ -180,7 +193,7 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
     name = cfg.experiment.name
     hydra_cfg = HydraConfig.get()
     overrides = list(hydra_cfg.overrides.task)
-    parent = os.environ.get(PARENT_RUN_ENV) if hydra_cfg.mode == RunMode.MULTIRUN else None
+    parent = _parent_run_id(hydra_cfg) if hydra_cfg.mode == RunMode.MULTIRUN else None
     tags = {
         "taskgrasp.experiment": name,
         "taskgrasp.code_commit": paths.code_commit(),
@@ -200,4 +213,8 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
             path = Path(tmp) / "config.yaml"
             path.write_text(OmegaConf.to_yaml(cfg, resolve=True))
             mlflow.log_artifact(str(path), "config")
-        yield TrackedRun(run)
+        try:
+            yield TrackedRun(run)
+        except DatasetError as err:  # a user mistake: one line, not a traceback
+            mlflow.set_tag("taskgrasp.error", str(err)[:5000])
+            raise SystemExit(f"taskgrasp: error: {err}") from None

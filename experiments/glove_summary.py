@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import hydra
 from omegaconf import DictConfig
-from taskgrasp.viz.glove import plot_trajectories_by_grasp_type, summarise_glove_table
 
 from experiments._tracking import tracked_run
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
+from taskgrasp.viz.glove import plot_trajectories_by_grasp_type, summarise_glove_table
 
 
 @hydra.main(config_path="../conf", config_name="experiment/glove_summary", version_base="1.3")

@@ -108,3 +108,30 @@ def test_single_runs_and_report(env, tmp_path):
     assert len(figures) == 1 and figures[0].stat().st_size > 10_000
     page = html_path.read_text()
     assert page.count("data:image/png;base64,") == 1 and "<table" in page
+
+
+def test_missing_dataset_is_one_clear_line(env):
+    command = [
+        sys.executable,
+        "-m",
+        "experiments.glove_summary",
+        "dataset.version=7.0.0",
+        f"hydra.run.dir={env['tmp']}/outputs/missing",
+    ]
+    proc = subprocess.run(
+        command,
+        cwd=paths.project_root(),
+        env=env["vars"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 1
+    last = proc.stderr.strip().splitlines()[-1]
+    assert (
+        last.startswith("taskgrasp: error:")
+        and "versions of glove_trajectories there: 1.0.0" in last
+    )
+    assert "Traceback" not in proc.stderr
+    failed = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
+    assert [r.info.status for r in failed] == ["FAILED"]
