@@ -172,6 +172,14 @@ def cmd_build(args) -> int:
     return 0
 
 
+def _column_list(text: str | None) -> tuple[str, ...] | tuple[int, ...] | None:
+    """``"a,b"`` -> names; ``"0,1"`` -> 0-based indices; None stays None."""
+    if not text:
+        return None
+    items = [c.strip() for c in text.split(",") if c.strip()]
+    return tuple(int(c) for c in items) if all(c.isdigit() for c in items) else tuple(items)
+
+
 def cmd_import_glove(args) -> int:
     from taskgrasp.data.manifest import Provenance
     from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
@@ -179,31 +187,43 @@ def cmd_import_glove(args) -> int:
     folder = Path(args.dir)
     if not folder.is_dir():
         raise UsageError(f"{folder} is not a folder; give the folder that holds the CSV files")
-    columns = None
-    if args.sensor_columns:
-        items = [c.strip() for c in args.sensor_columns.split(",") if c.strip()]
-        columns = tuple(int(c) for c in items) if all(c.isdigit() for c in items) else tuple(items)
+    store = _store(args)
+    if args.version in {str(v) for v in store.versions(args.name)}:
+        raise DatasetExistsError(
+            f"{args.name}@{args.version} already exists; versions are immutable: import into a "
+            "new --version"
+        )
     try:
         options = GloveCsvOptions(
             label_from=args.label_from,
             label_column=args.label_column,
-            sensor_columns=columns,
+            sensor_columns=_column_list(args.sensor_columns),
             raw_range=tuple(args.raw_range) if args.raw_range else None,
             time_column=args.time_column,
+            time_scale_s=args.time_scale_s,
             input_rate_hz=args.input_rate_hz,
-            rate_hz=args.rate_hz,
+            rate_hz=None if args.keep_rate else args.rate_hz,
+            max_gap_s=args.max_gap_s,
             subject_column=args.subject_column,
             object_column=args.object_column,
             trial_column=args.trial_column,
             filename_pattern=args.filename_pattern,
+            default_subject=args.default_subject,
+            default_object=args.default_object,
             on_error=args.on_error,
+            file_glob=args.file_glob,
+            delimiter=args.delimiter,
+            **(
+                {"allowed_grasp_types": tuple(_column_list(args.allowed_grasp_types))}
+                if args.allowed_grasp_types
+                else {}
+            ),
         )
         result = import_glove_csv(folder, options)
     except ValueError as err:
         raise UsageError(str(err)) from None
     for path, reason in result.skipped:
         print(f"skipped {path}: {reason}", file=sys.stderr)
-    store = _store(args)
     provenance = Provenance(
         generator="import-glove",
         source=args.source,
@@ -221,6 +241,7 @@ def cmd_import_glove(args) -> int:
             f"# {args.name}\n\nGlove trajectories imported from {folder.resolve()} "
             f"({len(result.imported)} files, {len(result.skipped)} skipped); source: {args.source}."
             "\nSchema: see datasets/glove_trajectories/README.md.\n"
+            + "".join(f"\n- skipped {path}: {reason}" for path, reason in result.skipped)
         )
     )
     manifest = store.write(
@@ -301,7 +322,7 @@ def build_parser() -> argparse.ArgumentParser:
     glove.add_argument("dir")
     glove.add_argument("--name", required=True, help="dataset name of the new version")
     glove.add_argument("--version", default="1.0.0")
-    glove.add_argument("--label-from", choices=["folder", "column"], default="folder")
+    glove.add_argument("--label-from", choices=["folder", "column", "filename"], default="folder")
     glove.add_argument("--label-column", default="grasp_type")
     glove.add_argument("--sensor-columns", help="14 comma-separated names or 0-based indices")
     glove.add_argument(
@@ -311,7 +332,19 @@ def build_parser() -> argparse.ArgumentParser:
         metavar=("LO", "HI"),
         help="raw sensor range normalised to 0..1, e.g. 0 4095",
     )
-    glove.add_argument("--time-column", help="column of time stamps in seconds")
+    glove.add_argument("--time-column", help="column of time stamps")
+    glove.add_argument(
+        "--time-scale-s",
+        type=float,
+        default=1.0,
+        help="seconds per time unit (0.001 for milliseconds)",
+    )
+    glove.add_argument("--max-gap-s", type=float, help="refuse files with a longer gap")
+    glove.add_argument(
+        "--keep-rate",
+        action="store_true",
+        help="keep the recorded frames instead of resampling to --rate-hz",
+    )
     glove.add_argument(
         "--input-rate-hz",
         type=float,
@@ -325,6 +358,11 @@ def build_parser() -> argparse.ArgumentParser:
     glove.add_argument(
         "--filename-pattern", help="regex with groups subject/object/grasp_type/trial"
     )
+    glove.add_argument("--default-subject", default="unknown")
+    glove.add_argument("--default-object", default="unknown")
+    glove.add_argument("--allowed-grasp-types", help="comma-separated accepted labels")
+    glove.add_argument("--file-glob", default="**/*.csv")
+    glove.add_argument("--delimiter", default=",")
     glove.add_argument("--on-error", choices=["skip", "reject"], default="reject")
     glove.add_argument("--source", choices=["recorded", "imported"], default="recorded")
     glove.add_argument("--licence", help="licence of the recordings")

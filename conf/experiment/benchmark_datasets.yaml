@@ -13,3 +13,6 @@ benchmark:
   builds: 2        # full builds (generate + write) into fresh temporary stores
   repeats: 7       # timed loads per reader; the median is reported
   rows_per_file: 100000
+dataset:
+  params:
+    n_trials: 25   # 5x the default recipe (about 16 MB) for steadier throughput numbers

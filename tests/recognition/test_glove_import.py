@@ -1,0 +1,401 @@
+"""Tests of the glove CSV importer, on CSV fixtures written into tmp_path."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pytest
+
+from taskgrasp.data.schemas import GLOVE_SENSORS, GLOVE_TRAJECTORIES
+from taskgrasp.recognition.glove_import import (
+    GloveCsvOptions,
+    GloveImportError,
+    import_glove_csv,
+)
+from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
+
+PATTERN = r"(?P<subject>s\d+)_(?P<object>\w+)_t(?P<trial>\d+)\.csv"
+RAW_12BIT = GloveCsvOptions(raw_range=(0, 4095), filename_pattern=PATTERN)
+
+
+def _raw(n: int, seed: int) -> np.ndarray:
+    """Raw 12-bit readings, shape (n, 14)."""
+    return np.random.default_rng(seed).integers(0, 4096, size=(n, 14))
+
+
+def _write(path: Path, frame: pd.DataFrame) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    frame.to_csv(path, index=False)
+    return path
+
+
+def _sensors(table: pa.Table) -> np.ndarray:
+    return table.column("sensors").combine_chunks().flatten().to_numpy().reshape(-1, 14)
+
+
+def _rows(table: pa.Table, trajectory_id: str) -> pa.Table:
+    return table.filter(pa.compute.equal(table.column("trajectory_id"), trajectory_id))
+
+
+def _good_folder(root: Path) -> dict[str, np.ndarray]:
+    raws = {
+        "small_wrap/s01_screwdriver_t01": _raw(30, 1),
+        "small_wrap/s02_screwdriver_t03": _raw(25, 2),
+        "tripod/s01_pen_t02": _raw(40, 3),
+    }
+    for rel, raw in raws.items():
+        _write(root / f"{rel}.csv", pd.DataFrame(raw, columns=GLOVE_SENSORS))
+    return raws
+
+
+# ---------------------------------------------------------------------------- layouts
+
+
+def test_folder_layout_with_raw_12_bit_values(tmp_path):
+    raws = _good_folder(tmp_path)
+    result = import_glove_csv(tmp_path, RAW_12BIT)
+    table = result.table
+    assert table.schema.equals(GLOVE_TRAJECTORIES)
+    assert result.skipped == []
+    assert [p.relative_to(tmp_path).as_posix() for p in result.imported] == [
+        "small_wrap/s01_screwdriver_t01.csv",
+        "small_wrap/s02_screwdriver_t03.csv",
+        "tripod/s01_pen_t02.csv",
+    ]
+    assert table.num_rows == 30 + 25 + 40
+    assert table.column("trajectory_id").to_pylist() == sorted(
+        table.column("trajectory_id").to_pylist()
+    )
+    for traj_id, raw in raws.items():
+        rows = _rows(table, traj_id)
+        np.testing.assert_allclose(_sensors(rows), raw / 4095, atol=1e-7)
+        np.testing.assert_array_equal(rows.column("frame").to_numpy(), np.arange(len(raw)))
+        np.testing.assert_allclose(rows.column("time_s").to_numpy(), np.arange(len(raw)) / 100)
+    first = _rows(table, "small_wrap/s02_screwdriver_t03").slice(0, 1).to_pylist()[0]
+    assert (first["subject"], first["object"], first["grasp_type"], first["trial"]) == (
+        "s02",
+        "screwdriver",
+        "small_wrap",
+        3,
+    )
+    assert set(table.column("grasp_type").to_pylist()) == {"small_wrap", "tripod"}
+
+
+def test_column_layout_with_metadata_columns(tmp_path):
+    rng = np.random.default_rng(4)
+    for k, (grasp, obj) in enumerate([("power_sphere", "apple"), ("lateral_pinch", "key")]):
+        values = rng.uniform(0, 1, size=(12, 14))
+        frame = pd.DataFrame(values, columns=GLOVE_SENSORS)
+        frame.insert(0, "grasp", grasp)
+        frame.insert(1, "who", "p7")
+        frame.insert(2, "thing", obj)
+        frame["rep"] = k + 1
+        _write(tmp_path / f"rec{k}.csv", frame)
+    options = GloveCsvOptions(
+        label_from="column",
+        label_column="grasp",
+        subject_column="who",
+        object_column="thing",
+        trial_column="rep",
+    )
+    table = import_glove_csv(tmp_path, options).table
+    rows = table.to_pylist()
+    assert {
+        (r["trajectory_id"], r["grasp_type"], r["subject"], r["object"], r["trial"]) for r in rows
+    } == {("rec0", "power_sphere", "p7", "apple", 1), ("rec1", "lateral_pinch", "p7", "key", 2)}
+    assert table.num_rows == 24
+
+
+def test_label_from_filename_pattern_and_defaults(tmp_path):
+    _write(tmp_path / "tripod__a.csv", pd.DataFrame(_raw(5, 0) / 4095, columns=GLOVE_SENSORS))
+    _write(tmp_path / "tripod__b.csv", pd.DataFrame(_raw(5, 1) / 4095, columns=GLOVE_SENSORS))
+    options = GloveCsvOptions(
+        label_from="filename", filename_pattern=r"(?P<grasp_type>\w+?)__\w\.csv"
+    )
+    table = import_glove_csv(tmp_path, options).table
+    rows = table.to_pylist()
+    assert {r["grasp_type"] for r in rows} == {"tripod"}
+    assert {r["subject"] for r in rows} == {"unknown"} and {r["object"] for r in rows} == {
+        "unknown"
+    }
+    # recordings without a trial number are numbered 1, 2 in read order
+    trials = {r["trajectory_id"]: r["trial"] for r in rows}
+    assert trials == {"tripod__a": 1, "tripod__b": 2}
+
+
+def test_irregular_time_stamps_are_resampled_to_100_hz(tmp_path):
+    rng = np.random.default_rng(11)
+    steps_ms = rng.uniform(3.0, 17.0, size=120)
+    steps_ms[60] = 85.0  # a gap
+    t_ms = 1234.0 + np.r_[0.0, np.cumsum(steps_ms)]
+    t_s = (t_ms - t_ms[0]) / 1000.0
+    slope = np.linspace(0.1, 0.5, 14)  # 1/s
+    intercept = np.linspace(0.05, 0.25, 14)
+    values = intercept + slope * t_s[:, None]  # an analytic ramp: exact under linear interp.
+    frame = pd.DataFrame(values * 1000.0, columns=GLOVE_SENSORS)
+    frame.insert(0, "t_ms", t_ms)
+    _write(tmp_path / "medium_wrap" / "ramp.csv", frame)
+    options = GloveCsvOptions(time_column="t_ms", time_scale_s=0.001, raw_range=(0, 1000))
+    table = import_glove_csv(tmp_path, options).table
+    time_s = table.column("time_s").to_numpy()
+    n_expected = int(np.floor(t_s[-1] * 100 + 1e-9)) + 1
+    assert len(time_s) == n_expected
+    np.testing.assert_allclose(time_s, np.arange(n_expected) / 100.0, rtol=0, atol=1e-12)
+    expected = intercept + slope * time_s[:, None]
+    np.testing.assert_allclose(_sensors(table), expected, atol=2e-7)
+    with pytest.raises(GloveImportError, match=r"gap of 0\.085 s"):
+        import_glove_csv(
+            tmp_path,
+            GloveCsvOptions(
+                time_column="t_ms", time_scale_s=0.001, raw_range=(0, 1000), max_gap_s=0.05
+            ),
+        )
+
+
+def test_files_without_time_use_input_rate(tmp_path):
+    t = np.arange(11) / 50.0
+    ramp = 0.1 + 0.5 * t[:, None] * np.ones(14)
+    _write(tmp_path / "tripod" / "a.csv", pd.DataFrame(ramp, columns=GLOVE_SENSORS))
+    table = import_glove_csv(tmp_path, GloveCsvOptions(input_rate_hz=50.0, rate_hz=100.0)).table
+    assert table.num_rows == 21
+    np.testing.assert_allclose(_sensors(table)[:, 3], 0.1 + 0.5 * np.arange(21) / 100, atol=1e-7)
+    kept = import_glove_csv(tmp_path, GloveCsvOptions(input_rate_hz=50.0, rate_hz=None)).table
+    assert kept.num_rows == 11
+    np.testing.assert_allclose(kept.column("time_s").to_numpy(), t)
+
+
+# ---------------------------------------------------------------------------- sensor columns
+
+
+def test_sensor_columns_by_name_in_glove_order(tmp_path):
+    raw = _raw(8, 5)
+    names = [f"ch{k:02d}" for k in range(14)]
+    frame = pd.DataFrame(raw, columns=names)[names[::-1]]  # file order reversed
+    frame.insert(0, "comment", "x")
+    _write(tmp_path / "tripod" / "a.csv", frame)
+    options = GloveCsvOptions(raw_range=(0, 4095), sensor_columns=names)
+    assert options.sensor_columns == tuple(names)
+    table = import_glove_csv(tmp_path, options).table
+    np.testing.assert_allclose(_sensors(table), raw / 4095, atol=1e-7)
+
+
+def test_sensor_columns_by_index(tmp_path):
+    raw = _raw(8, 6)
+    frame = pd.DataFrame(raw, columns=[f"c{k}" for k in range(14)])
+    frame.insert(0, "timestamp", np.arange(8) * 0.01)
+    frame.insert(5, "junk", 7)
+    _write(tmp_path / "tripod" / "a.csv", frame)
+    positions = [1, 2, 3, 4] + list(range(6, 16))  # skip timestamp (0) and junk (5)
+    options = GloveCsvOptions(raw_range=(0, 4095), sensor_columns=positions)
+    np.testing.assert_allclose(
+        _sensors(import_glove_csv(tmp_path, options).table), raw / 4095, atol=1e-7
+    )
+
+
+def test_default_sensor_columns_are_matched_by_glove_name(tmp_path):
+    raw = _raw(6, 7)
+    shuffled = list(np.random.default_rng(0).permutation(GLOVE_SENSORS))
+    frame = pd.DataFrame(raw, columns=GLOVE_SENSORS)[shuffled]
+    _write(tmp_path / "tripod" / "a.csv", frame)
+    table = import_glove_csv(tmp_path, GloveCsvOptions(raw_range=(0, 4095))).table
+    np.testing.assert_allclose(_sensors(table), raw / 4095, atol=1e-7)
+
+
+# ---------------------------------------------------------------------------- bad files
+
+
+def _header() -> str:
+    return ",".join(GLOVE_SENSORS)
+
+
+def _row(value: str = "100") -> str:
+    return ",".join([value] * 14)
+
+
+BAD_FILES = {
+    "empty": ("", "is empty"),
+    "header_only": (_header() + "\n", "no data rows"),
+    "too_few_columns": (
+        ",".join(GLOVE_SENSORS[:13]) + ("\n" + ",".join(["1"] * 13)) * 2,
+        "expected 14",
+    ),
+    "ragged_row": (_header() + "\n" + _row() + "\n" + _row() + ",5\n", "well-formed CSV"),
+    "nan_value": (
+        _header() + "\n" + _row() + "\n" + _row().replace("100", "NaN", 1) + "\n",
+        "missing value",
+    ),
+    "non_numeric": (
+        _header() + "\n" + _row() + "\n" + _row().replace("100", "abc", 1) + "\n",
+        "non-numeric",
+    ),
+    "out_of_range": (_header() + "\n" + _row() + "\n" + _row("5000") + "\n", "outside raw_range"),
+    "one_frame": (_header() + "\n" + _row() + "\n", "at least 2 frames"),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(BAD_FILES))
+def test_each_bad_file_kind_is_skipped_with_its_name(tmp_path, kind):
+    _good_folder(tmp_path)
+    text, expected = BAD_FILES[kind]
+    bad = tmp_path / "small_wrap" / f"s03_pen_t01_{kind}.csv"
+    bad.write_text(text)
+    options = GloveCsvOptions(raw_range=(0, 4095), on_error="skip")
+    result = import_glove_csv(tmp_path, options)
+    assert len(result.imported) == 3
+    assert [p for p, _ in result.skipped] == [bad]
+    reason = result.skipped[0][1]
+    assert f"small_wrap/s03_pen_t01_{kind}.csv" in reason
+    assert expected in reason, reason
+    assert "s03_pen_t01" not in "".join(result.table.column("trajectory_id").to_pylist())
+
+
+def test_undecodable_and_label_and_time_problems_are_skipped(tmp_path):
+    _good_folder(tmp_path)
+    (tmp_path / "tripod" / "binary.csv").write_bytes(b"\xff\xfe\x00\x81\x9c" * 50)
+    _write(tmp_path / "smallwrap" / "typo.csv", pd.DataFrame(_raw(4, 0), columns=GLOVE_SENSORS))
+    _write(tmp_path / "top_level.csv", pd.DataFrame(_raw(4, 0), columns=GLOVE_SENSORS))
+    back = pd.DataFrame(_raw(4, 0), columns=GLOVE_SENSORS)
+    back.insert(0, "t", [0.0, 0.01, 0.03, 0.02])
+    _write(tmp_path / "tripod" / "backwards.csv", back)
+    timed = pd.DataFrame(_raw(4, 0), columns=GLOVE_SENSORS)
+    timed.insert(0, "t", [0.0, 0.01, 0.02, 0.03])
+    _write(tmp_path / "tripod" / "timed.csv", timed)
+    options = GloveCsvOptions(raw_range=(0, 4095), time_column="t", on_error="skip")
+    # the good files have no "t" column: they are skipped too, naming the missing column
+    result = import_glove_csv(tmp_path, GloveCsvOptions(raw_range=(0, 4095), on_error="skip"))
+    reasons = dict((p.name, r) for p, r in result.skipped)
+    assert "binary.csv" in reasons["binary.csv"] and "UTF-8" in reasons["binary.csv"]
+    assert "did you mean 'small_wrap'" in reasons["typo.csv"]
+    assert "grasp-type sub-folder" in reasons["top_level.csv"]
+    with_time = import_glove_csv(tmp_path, options)
+    assert [p.name for p in with_time.imported] == ["timed.csv"]
+    reasons = dict((p.name, r) for p, r in with_time.skipped)
+    assert "strictly increasing" in reasons["backwards.csv"]
+    assert "data row 4" in reasons["backwards.csv"]
+    assert "no column 't'" in reasons["s01_pen_t02.csv"]
+
+
+def test_reject_mode_raises_naming_the_file(tmp_path):
+    _good_folder(tmp_path)
+    bad = tmp_path / "tripod" / "s09_coin_t01.csv"
+    bad.write_text(_header() + "\n" + _row() + "\n" + _row("4096") + "\n")
+    with pytest.raises(GloveImportError, match=re.escape("s09_coin_t01.csv")) as info:
+        import_glove_csv(tmp_path, GloveCsvOptions(raw_range=(0, 4095), on_error="reject"))
+    assert info.value.path == bad
+    assert "outside raw_range (0, 4095)" in str(info.value)
+    assert "on_error='skip'" in str(info.value)
+    assert isinstance(info.value, ValueError)
+
+
+def test_nothing_imported_is_an_error(tmp_path):
+    (tmp_path / "tripod").mkdir()
+    (tmp_path / "tripod" / "a.csv").write_text("")
+    with pytest.raises(GloveImportError, match="no glove CSV .* could be imported"):
+        import_glove_csv(tmp_path, GloveCsvOptions(on_error="skip"))
+    with pytest.raises(GloveImportError, match="no files matching"):
+        import_glove_csv(tmp_path / "tripod", GloveCsvOptions(file_glob="*.tsv"))
+    with pytest.raises(GloveImportError, match="does not exist"):
+        import_glove_csv(tmp_path / "missing", GloveCsvOptions())
+
+
+# ---------------------------------------------------------------- whole-import properties
+
+
+def test_import_is_deterministic_and_writes_nothing(tmp_path):
+    _good_folder(tmp_path)
+    before = sorted((p, p.stat().st_mtime_ns) for p in tmp_path.rglob("*"))
+    a = import_glove_csv(tmp_path, RAW_12BIT)
+    b = import_glove_csv(tmp_path, RAW_12BIT)
+    assert a.table.equals(b.table)
+    assert sorted((p, p.stat().st_mtime_ns) for p in tmp_path.rglob("*")) == before
+
+
+def test_round_trip_of_synthetic_data_through_raw_csv(tmp_path):
+    config = GloveSynthConfig(n_subjects=2, n_trials=2, objects=("screwdriver", "coin"))
+    synthetic = generate_glove_trajectories(config, np.random.default_rng(1))
+    frame = synthetic.to_pandas()
+    for traj_id, rows in frame.groupby("trajectory_id"):
+        subject, obj, grasp, trial = traj_id.split("-")
+        raw = np.rint(np.stack(rows["sensors"].to_numpy()).astype(float) * 4095).astype(int)
+        _write(
+            tmp_path / grasp / f"{subject}_{obj}_{trial}.csv",
+            pd.DataFrame(raw, columns=GLOVE_SENSORS),
+        )
+    imported = import_glove_csv(tmp_path, RAW_12BIT).table
+    assert imported.num_rows == synthetic.num_rows
+    for name in ("subject", "object", "grasp_type", "trial", "frame", "time_s"):
+        a = sorted(
+            zip(
+                synthetic.column("subject").to_pylist(),
+                synthetic.column(name).to_pylist(),
+                strict=True,
+            )
+        )
+        b = sorted(
+            zip(
+                imported.column("subject").to_pylist(),
+                imported.column(name).to_pylist(),
+                strict=True,
+            )
+        )
+        assert a == b, name
+    # identical sensor values (12-bit grid survives the raw round trip)
+    synth_sorted = synthetic.sort_by(
+        [
+            ("subject", "ascending"),
+            ("object", "ascending"),
+            ("grasp_type", "ascending"),
+            ("trial", "ascending"),
+            ("frame", "ascending"),
+        ]
+    )
+    imp_sorted = imported.sort_by(
+        [
+            ("subject", "ascending"),
+            ("object", "ascending"),
+            ("grasp_type", "ascending"),
+            ("trial", "ascending"),
+            ("frame", "ascending"),
+        ]
+    )
+    np.testing.assert_array_equal(_sensors(synth_sorted), _sensors(imp_sorted))
+
+
+# ---------------------------------------------------------------------------- options
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "needle"),
+    [
+        ({"label_from": "path"}, "label_from"),
+        ({"on_error": "ignore"}, "on_error"),
+        ({"sensor_columns": ["a"] * 3}, "exactly 14"),
+        ({"sensor_columns": list(range(13)) + ["x"]}, "not a mix"),
+        ({"sensor_columns": [0] * 14}, "twice"),
+        ({"sensor_columns": list(range(-1, 13))}, "int >= 0"),
+        ({"raw_range": (4095, 0)}, "lo < hi"),
+        ({"rate_hz": 0}, "rate_hz"),
+        ({"time_scale_s": -1.0}, "time_scale_s"),
+        ({"label_from": "filename"}, "filename_pattern"),
+        ({"label_from": "filename", "filename_pattern": r"(?P<subject>\w+)\.csv"}, "grasp_type"),
+        ({"filename_pattern": r"(?P<subject>\w+"}, "not a valid regular expression"),
+        ({"filename_pattern": r"(?P<hand>\w+)\.csv"}, "unknown named groups"),
+        ({"allowed_grasp_types": ()}, "allowed_grasp_types"),
+    ],
+)
+def test_options_reject_bad_values(kwargs, needle):
+    with pytest.raises(ValueError, match=re.escape(needle)):
+        GloveCsvOptions(**kwargs)
+
+
+def test_allowed_grasp_types_restrict_labels(tmp_path):
+    _good_folder(tmp_path)
+    options = GloveCsvOptions(raw_range=(0, 4095), allowed_grasp_types=["tripod"], on_error="skip")
+    result = import_glove_csv(tmp_path, options)
+    assert set(result.table.column("grasp_type").to_pylist()) == {"tripod"}
+    assert len(result.skipped) == 2
+    assert all("'small_wrap' (from its folder name)" in r for _, r in result.skipped)
