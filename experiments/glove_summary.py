@@ -36,7 +36,7 @@ def main(cfg: DictConfig) -> None:
             source_label=manifest.provenance.source,
         )
         run.log_figure(figure, "glove_trajectories_by_grasp_type")
-        print(summary.to_string(index=False))
+        print(summary.reset_index().to_string(index=False, float_format="%.2f"))
         print(f"{manifest.ref} ({manifest.provenance.source}): logged to run {run.run_id}")
 
 
