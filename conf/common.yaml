@@ -3,9 +3,9 @@ seed: 0
 hydra:
   run:
     # microseconds, so runs started in parallel never share a folder
-    dir: outputs/${hydra:job.name}/${now:%Y-%m-%d_%H-%M-%S-%f}
+    dir: outputs/${experiment.name}/${now:%Y-%m-%d_%H-%M-%S-%f}
   sweep:
-    dir: multirun/${hydra:job.name}/${now:%Y-%m-%d_%H-%M-%S-%f}
+    dir: multirun/${experiment.name}/${now:%Y-%m-%d_%H-%M-%S-%f}
     subdir: ${hydra:job.num}
   callbacks:
     mlflow_sweep:

@@ -42,8 +42,9 @@ def run_experiment(env, name, *overrides):
         "-m",
         f"experiments.{name}",
         *overrides,
-        f"hydra.run.dir={tmp}/outputs/run",
-        f"hydra.sweep.dir={tmp}/multirun",
+        # interpolated like the defaults, so their resolution is exercised
+        f"hydra.run.dir={tmp}/outputs/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
+        f"hydra.sweep.dir={tmp}/multirun/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
     ]
     proc = subprocess.run(
         command,
@@ -60,6 +61,7 @@ def run_experiment(env, name, *overrides):
 def test_joblib_sweep_gives_one_parent_and_four_children(env):
     proc = run_experiment(env, "glove_summary", "--multirun", "summary.max_per_type=1,2,3,4")
     assert "Joblib.Parallel(n_jobs=2" in proc.stdout + proc.stderr
+    assert "Callback" not in proc.stderr  # Hydra turns callback errors into mere warnings
     runs = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
     parents = [r for r in runs if r.data.tags.get("taskgrasp.sweep") == "parent"]
     children = [r for r in runs if r.data.tags.get("taskgrasp.sweep") == "child"]
