@@ -24,7 +24,7 @@ from mlflow.exceptions import MlflowException
 from tabulate import tabulate
 
 from experiments._tracking import tracking_uri
-from reports.sections import SECTIONS, Section
+from reports.sections import Section, all_sections
 
 SOURCE_NOTES = {
     "synthetic": "SYNTHETIC data made by taskgrasp's generator; not the dissertation's recording",
@@ -200,7 +200,7 @@ def build_report(out: Path, uri: str | None = None) -> tuple[Path, Path]:
         "the report computes nothing."
     ]
     with tempfile.TemporaryDirectory() as tmp:
-        sections = [collect(section, Path(tmp)) for section in SECTIONS]
+        sections = [collect(section, Path(tmp)) for section in all_sections()]
         markdown = render_markdown(sections, out, header)
         page = render_html(sections, header)
     md_path, html_path = out / "report.md", out / "report.html"

@@ -37,11 +37,14 @@ def test_experiment_config_composes(name):
 
 
 @pytest.mark.parametrize("path", GROUP_FILES, ids=lambda p: str(p.relative_to(CONF)))
-def test_every_group_option_composes_into_an_experiment(path):
+def test_every_group_option_composes(path):
     group = path.parent.relative_to(CONF).as_posix()
-    override = f"{group}={path.stem}"
+    if group.startswith("hydra/"):  # Hydra's own groups: select the option in an experiment
+        primary, override = "experiment/glove_summary", f"{group}={path.stem}"
+    else:  # a group of ours: compose the option on its own
+        primary, override = None, f"+{group}={path.stem}"
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("experiment/glove_summary", overrides=[override], return_hydra_config=True)
+        cfg = compose(primary, overrides=[override], return_hydra_config=True)
     node = OmegaConf.select(cfg, group.replace("/", "."))
     assert node is not None and len(node) > 0
 

@@ -1,41 +1,8 @@
-"""What the report shows: one section per experiment, naming the artifacts it reads.
-
-A section reads the newest finished run of its experiment (a sweep's parent runs are skipped)
-and shows the tables, figures and metrics that run logged. Nothing is computed here.
-"""
+"""Report sections of the foundation: the glove dataset and the dataset-store benchmark."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
-
-@dataclass(frozen=True)
-class Section:
-    """One report section.
-
-    Parameters
-    ----------
-    experiment : str
-        MLflow experiment name (= ``experiments/<name>.py``).
-    title : str
-        Section heading.
-    text : str
-        What the section shows and how to read it.
-    tables : tuple of (artifact path, caption)
-        CSV artifacts, e.g. ``("tables/glove_summary.csv", "...")``.
-    figures : tuple of (artifact path, caption)
-        PNG artifacts.
-    metrics : tuple of (metric key, label)
-        Scalar metrics shown in a small table.
-    """
-
-    experiment: str
-    title: str
-    text: str
-    tables: tuple[tuple[str, str], ...] = ()
-    figures: tuple[tuple[str, str], ...] = ()
-    metrics: tuple[tuple[str, str], ...] = field(default=())
-
+from reports.sections import Section
 
 SECTIONS: tuple[Section, ...] = (
     Section(
