@@ -145,15 +145,27 @@ class TrackedRun:
             context=context,
             tags={"source": manifest.provenance.source, "num_rows": str(manifest.num_rows)},
         )
-        self._sources.add(manifest.provenance.source)
         mlflow.set_tags(
             {
                 f"taskgrasp.dataset.{manifest.name}": manifest.ref,
                 f"taskgrasp.dataset.{manifest.name}.digest": manifest.digest,
-                "taskgrasp.data_source": ",".join(sorted(self._sources)),
             }
         )
+        self.label_source(manifest.provenance.source)
         return manifest
+
+    def label_source(self, source: str) -> None:
+        """Record where the run's data came from (``synthetic``, ``simulated``, ...).
+
+        Datasets are labelled by :meth:`use_dataset`; call this for data made in the run.
+        The tag ``taskgrasp.data_source`` lists every source, and the report prints it.
+        """
+        from taskgrasp.data.manifest import SOURCES
+
+        if source not in SOURCES:
+            raise ValueError(f"data source {source!r} is not one of {', '.join(SOURCES)}")
+        self._sources.add(source)
+        mlflow.set_tag("taskgrasp.data_source", ",".join(sorted(self._sources)))
 
     def log_metrics(self, metrics: dict[str, float]) -> None:
         """Log scalar metrics (finite floats; NaN stays NaN with its reason elsewhere)."""

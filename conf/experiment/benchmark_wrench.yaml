@@ -1,0 +1,12 @@
+# @package _global_
+# Wrench-space benchmark: our full evaluation vs the bare qhull call vs a per-wrench LP,
+# the whole coverage curve, and batch evaluation on 2 cores (issue #3).
+defaults:
+  - /common
+  - /tracking: local
+  - override /hydra/launcher: local
+  - _self_
+experiment:
+  name: benchmark_wrench
+benchmark:
+  quick: false   # true = tiny sizes for a smoke run (the numbers then mean nothing)
