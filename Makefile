@@ -28,6 +28,8 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp datasets build glove_trajectories --exist-ok
 	$(BIN)/taskgrasp run glove_summary
 	$(BIN)/taskgrasp run benchmark_datasets
+	$(BIN)/taskgrasp run coverage_curves
+	$(BIN)/taskgrasp run benchmark_wrench
 	$(BIN)/python -m reports.build
 
 report: $(STAMP)
