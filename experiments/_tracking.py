@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import io
 import json
@@ -112,11 +113,17 @@ class MlflowSweepCallback(Callback):
         sweep_dir = Path(config.hydra.sweep.dir)
         sweep_dir.mkdir(parents=True, exist_ok=True)
         (sweep_dir / PARENT_RUN_FILE).write_text(self._parent)
+        # Hydra skips on_multirun_end when a job fails: the parent must not stay RUNNING.
+        atexit.register(self._close, "FAILED")
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        self._close("FINISHED")
+
+    def _close(self, status: str) -> None:
         if self._parent is not None:
-            mlflow.MlflowClient().set_terminated(self._parent, "FINISHED")
+            mlflow.MlflowClient().set_terminated(self._parent, status)
             os.environ.pop(PARENT_RUN_ENV, None)
+            self._parent = None
 
 
 class TrackedRun:

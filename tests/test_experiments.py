@@ -137,3 +137,27 @@ def test_missing_dataset_is_one_clear_line(env):
     assert "Traceback" not in proc.stderr
     failed = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
     assert [r.info.status for r in failed] == ["FAILED"]
+
+
+def test_failed_sweep_job_marks_the_parent_failed(env):
+    command = [
+        sys.executable,
+        "-m",
+        "experiments.glove_summary",
+        "--multirun",
+        "summary.max_per_type=2",
+        "summary.sensors=[no_such_sensor]",
+        f"hydra.sweep.dir={env['tmp']}/multirun/failing",
+    ]
+    proc = subprocess.run(
+        command,
+        cwd=paths.project_root(),
+        env=env["vars"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode != 0
+    runs = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
+    statuses = {r.data.tags.get("taskgrasp.sweep"): r.info.status for r in runs}
+    assert statuses == {"parent": "FAILED", "child": "FAILED"}
