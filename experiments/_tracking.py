@@ -55,13 +55,19 @@ def tracking_uri(configured: str | None = None) -> str:
 
 
 def experiment_id(name: str) -> str:
-    """The MLflow experiment ``name``, created with artifacts under the project if new."""
+    """The MLflow experiment ``name``, created if new.
+
+    With a SQLite store, a new experiment keeps its artifacts beside the database file
+    (``<folder of mlflow.db>/artifacts/<name>``), so a temporary store stays self-contained.
+    """
     found = mlflow.get_experiment_by_name(name)
     if found is not None:
         return found.experiment_id
     location = None
-    if mlflow.get_tracking_uri().startswith("sqlite:"):
-        location = (local_store() / "artifacts" / name).as_uri()
+    uri = mlflow.get_tracking_uri()
+    if uri.startswith("sqlite:///"):
+        database = Path(uri.removeprefix("sqlite:///")).resolve()
+        location = (database.parent / "artifacts" / name).as_uri()
     try:
         return mlflow.create_experiment(name, artifact_location=location)
     except mlflow.exceptions.MlflowException:  # created meanwhile by a parallel job

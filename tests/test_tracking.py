@@ -36,3 +36,15 @@ def test_tracking_uri_precedence(monkeypatch, tmp_path):
     monkeypatch.setenv("MLFLOW_TRACKING_URI", "http://example.invalid:5000")
     assert tracking_uri(None) == "http://example.invalid:5000"
     assert tracking_uri("http://127.0.0.1:5000") == "http://127.0.0.1:5000"
+
+
+def test_sqlite_store_keeps_artifacts_beside_the_database(tmp_path):
+    import mlflow
+
+    from experiments._tracking import experiment_id
+
+    mlflow.set_tracking_uri(f"sqlite:///{tmp_path / 'store' / 'mlflow.db'}")
+    (tmp_path / "store").mkdir()
+    experiment = mlflow.get_experiment(experiment_id("probe"))
+    assert experiment.artifact_location == (tmp_path / "store" / "artifacts" / "probe").as_uri()
+    assert experiment_id("probe") == experiment.experiment_id
