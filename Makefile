@@ -30,6 +30,8 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp run benchmark_datasets
 	$(BIN)/taskgrasp run coverage_curves
 	$(BIN)/taskgrasp run benchmark_wrench
+	$(BIN)/taskgrasp run motion_effort
+	$(BIN)/taskgrasp run benchmark_kinematics
 	$(BIN)/python -m reports.build
 
 report: $(STAMP)
