@@ -35,24 +35,27 @@ def env(tmp_path, glove_table):
     return {"vars": variables, "tmp": tmp_path, "digest": manifest.digest, "uri": uri}
 
 
-def run_experiment(env, name, *overrides):
-    tmp = env["tmp"]
-    command = [
-        sys.executable,
-        "-m",
-        f"experiments.{name}",
-        *overrides,
-        # interpolated like the defaults, so their resolution is exercised
-        f"hydra.run.dir={tmp}/outputs/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-        f"hydra.sweep.dir={tmp}/multirun/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-    ]
-    proc = subprocess.run(
-        command,
+def launch(env, *args):
+    """Run ``python -m experiments.<args>`` in the project against the test's stores."""
+    return subprocess.run(
+        [sys.executable, "-m", *args],
         cwd=paths.project_root(),
         env=env["vars"],
         capture_output=True,
         text=True,
         timeout=600,
+    )
+
+
+def run_experiment(env, name, *overrides):
+    tmp = env["tmp"]
+    proc = launch(
+        env,
+        f"experiments.{name}",
+        *overrides,
+        # interpolated like the defaults, so their resolution is exercised
+        f"hydra.run.dir={tmp}/outputs/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
+        f"hydra.sweep.dir={tmp}/multirun/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
     )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return proc
@@ -113,49 +116,29 @@ def test_single_runs_and_report(env, tmp_path):
 
 
 def test_missing_dataset_is_one_clear_line(env):
-    command = [
-        sys.executable,
-        "-m",
+    proc = launch(
+        env,
         "experiments.glove_summary",
         "dataset.version=7.0.0",
         f"hydra.run.dir={env['tmp']}/outputs/missing",
-    ]
-    proc = subprocess.run(
-        command,
-        cwd=paths.project_root(),
-        env=env["vars"],
-        capture_output=True,
-        text=True,
-        timeout=300,
     )
     assert proc.returncode == 1
     last = proc.stderr.strip().splitlines()[-1]
-    assert (
-        last.startswith("taskgrasp: error:")
-        and "versions of glove_trajectories there: 1.0.0" in last
-    )
+    assert last.startswith("taskgrasp: error:")
+    assert "versions of glove_trajectories there: 1.0.0" in last
     assert "Traceback" not in proc.stderr
     failed = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
     assert [r.info.status for r in failed] == ["FAILED"]
 
 
 def test_failed_sweep_job_marks_the_parent_failed(env):
-    command = [
-        sys.executable,
-        "-m",
+    proc = launch(
+        env,
         "experiments.glove_summary",
         "--multirun",
         "summary.max_per_type=2",
         "summary.sensors=[no_such_sensor]",
         f"hydra.sweep.dir={env['tmp']}/multirun/failing",
-    ]
-    proc = subprocess.run(
-        command,
-        cwd=paths.project_root(),
-        env=env["vars"],
-        capture_output=True,
-        text=True,
-        timeout=300,
     )
     assert proc.returncode != 0
     runs = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
