@@ -26,9 +26,23 @@ def _build_glove_synthetic(params: dict[str, Any], rng: np.random.Generator) -> 
     return generate_glove_trajectories(GloveSynthConfig(**params), rng)
 
 
+def _build_object_set(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
+    from taskgrasp.models.objects import object_set_table
+
+    return object_set_table(params, rng)
+
+
+def _build_thumb_placements(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
+    from taskgrasp.models.objects import thumb_placements_table
+
+    return thumb_placements_table(params, rng)
+
+
 #: Builders by name: ``(params, rng) -> table``.
 BUILDERS: dict[str, Callable[[dict[str, Any], np.random.Generator], pa.Table]] = {
     "glove_synthetic": _build_glove_synthetic,
+    "object_library": _build_object_set,
+    "thumb_labels": _build_thumb_placements,
 }
 
 

@@ -62,3 +62,44 @@ GLOVE_TRAJECTORIES = pa.schema(
 
 #: Registered schemas by dataset kind. A dataset's ``info.json`` names its kind.
 SCHEMAS: dict[str, pa.Schema] = {"glove_trajectories": GLOVE_TRAJECTORIES}
+
+#: One row per object of the library (``taskgrasp.models.objects``), object frame: COM origin,
+#: principal axes. ``dimensions`` (m) are the object-frame box extents; ``inertia`` is the
+#: row-major 3x3 tensor at the COM (kg m^2); ``characteristic_length`` (m) is the largest
+#: COM-to-surface distance.
+OBJECT_SET = pa.schema(
+    [
+        pa.field("name", pa.string(), nullable=False),
+        pa.field("category", pa.string(), nullable=False),
+        pa.field("dimensions", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("mass", pa.float64(), nullable=False),
+        pa.field("volume", pa.float64(), nullable=False),
+        pa.field("density", pa.float64(), nullable=False),
+        pa.field("inertia", pa.list_(pa.float64(), 9), nullable=False),
+        pa.field("characteristic_length", pa.float64(), nullable=False),
+        pa.field("n_faces", pa.int64(), nullable=False),
+        pa.field("n_parts", pa.int64(), nullable=False),
+        pa.field("source", pa.string(), nullable=False),
+        pa.field("mass_source", pa.string(), nullable=False),
+        pa.field("description", pa.string(), nullable=False),
+    ]
+)
+
+#: One row per thumb placement label, object frame (metres): a surface point, its outward unit
+#: normal and the unit thumb direction along an object axis (``axis``: +x / +y / +z).
+#: ``source`` is ``labelled`` (a point of a labelled region) or ``demonstrated``.
+THUMB_PLACEMENTS = pa.schema(
+    [
+        pa.field("object", pa.string(), nullable=False),
+        pa.field("label_id", pa.int32(), nullable=False),
+        pa.field("position", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("normal", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("direction", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("axis", pa.string(), nullable=False),
+        pa.field("region", pa.string(), nullable=False),
+        pa.field("source", pa.string(), nullable=False),
+    ]
+)
+
+SCHEMAS["object_set"] = OBJECT_SET
+SCHEMAS["thumb_placements"] = THUMB_PLACEMENTS

@@ -1,0 +1,123 @@
+"""Object models: the procedural library, mesh import, thumb-placement labels, datasets.
+
+``OBJECTS[name]()`` builds a library object (cached: the same :class:`ObjectModel` object is
+returned on later calls; treat it as read-only).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import cache
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+
+from .library import BUILDERS, PRIMITIVES, TABLE4, TASK_TOOLS, build_object, category
+from .model import (
+    MeshFormatError,
+    MeshUnitsError,
+    NonManifoldError,
+    NotWatertightError,
+    ObjectModel,
+    ObjectModelError,
+    ZeroVolumeError,
+    mass_properties,
+)
+
+__all__ = [
+    "OBJECTS",
+    "PRIMITIVES",
+    "TABLE4",
+    "TASK_TOOLS",
+    "MeshFormatError",
+    "MeshUnitsError",
+    "NonManifoldError",
+    "NotWatertightError",
+    "ObjectModel",
+    "ObjectModelError",
+    "ZeroVolumeError",
+    "get_object",
+    "mass_properties",
+    "object_set_table",
+    "thumb_placements_table",
+]
+
+
+@cache
+def get_object(name: str) -> ObjectModel:
+    """The library object ``name``, built once per process."""
+    return build_object(name)
+
+
+def _factory(name: str) -> Callable[[], ObjectModel]:
+    return lambda: get_object(name)
+
+
+#: Library objects by name: ``OBJECTS["mug"]()`` -> :class:`ObjectModel`.
+OBJECTS: dict[str, Callable[[], ObjectModel]] = {name: _factory(name) for name in BUILDERS}
+
+
+def _vec(rows: list, width: int) -> pa.FixedSizeListArray:
+    flat = np.asarray(rows, dtype=np.float64).reshape(-1)
+    return pa.FixedSizeListArray.from_arrays(pa.array(flat, pa.float64()), width)
+
+
+def _names(params: dict[str, Any]) -> list[str]:
+    names = list(params.get("objects") or OBJECTS)
+    unknown = [n for n in names if n not in OBJECTS]
+    if unknown:
+        raise ValueError(f"objects {unknown} are not in the library; known: {', '.join(OBJECTS)}")
+    return names
+
+
+def object_set_table(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
+    """Rows of the ``object_set`` dataset: one per library object (``params['objects']``)."""
+    from taskgrasp.data.schemas import OBJECT_SET
+
+    del rng  # procedural objects are deterministic
+    models = [get_object(n) for n in _names(params)]
+    columns = {
+        "name": [m.name for m in models],
+        "category": [category(m.name) for m in models],
+        "dimensions": _vec([m.dimensions for m in models], 3),
+        "mass": [m.mass for m in models],
+        "volume": [m.volume for m in models],
+        "density": [m.density for m in models],
+        "inertia": _vec([m.inertia for m in models], 9),
+        "characteristic_length": [m.characteristic_length for m in models],
+        "n_faces": [len(m.mesh.faces) for m in models],
+        "n_parts": [len(m.parts) for m in models],
+        "source": [m.source for m in models],
+        "mass_source": [m.mass_source for m in models],
+        "description": [m.description for m in models],
+    }
+    return pa.Table.from_pydict(columns, schema=OBJECT_SET)
+
+
+def thumb_placements_table(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
+    """Rows of the ``thumb_placements`` dataset: labels of each object, drawn from ``rng``."""
+    from taskgrasp.data.schemas import THUMB_PLACEMENTS
+
+    from .labels import label_object
+
+    objects, ids, pos, nor, dirs, axes, regions, sources = ([] for _ in range(8))
+    for name in _names(params):
+        labels = label_object(get_object(name), rng)
+        objects += [name] * len(labels)
+        ids += list(range(len(labels)))
+        pos.append(labels.positions), nor.append(labels.normals), dirs.append(labels.directions)
+        axes += labels.axes.tolist()
+        regions += labels.regions.tolist()
+        sources += labels.sources.tolist()
+    columns = {
+        "object": objects,
+        "label_id": pa.array(ids, pa.int32()),
+        "position": _vec(np.vstack(pos), 3),
+        "normal": _vec(np.vstack(nor), 3),
+        "direction": _vec(np.vstack(dirs), 3),
+        "axis": axes,
+        "region": regions,
+        "source": sources,
+    }
+    return pa.Table.from_pydict(columns, schema=THUMB_PLACEMENTS)
