@@ -26,12 +26,15 @@ test: $(STAMP)
 # they exist), run the default experiments, then rebuild the report from the MLflow runs.
 reproduce: $(STAMP)
 	$(BIN)/taskgrasp datasets build glove_trajectories --exist-ok
+	$(BIN)/taskgrasp datasets build object_set --exist-ok
+	$(BIN)/taskgrasp datasets build thumb_placements --exist-ok
 	$(BIN)/taskgrasp run glove_summary
 	$(BIN)/taskgrasp run benchmark_datasets
 	$(BIN)/taskgrasp run coverage_curves
 	$(BIN)/taskgrasp run benchmark_wrench
 	$(BIN)/taskgrasp run motion_effort
 	$(BIN)/taskgrasp run benchmark_kinematics
+	$(BIN)/taskgrasp run object_library
 	$(BIN)/python -m reports.build
 
 report: $(STAMP)
