@@ -1,0 +1,169 @@
+"""Benchmark of the contact simulator: candidate grasps evaluated per second.
+
+    taskgrasp run benchmark_sim [benchmark.quick=true]
+
+One candidate = wrist pose -> autograsp (kinematic closing in pybullet) -> contacts -> L1
+epsilon (mu 0.9, 8-edge pyramids, dissertation 6.4.2). Wrist poses: palm poses sampled around
+each object (seeded), each moved to contact with ``approach`` before timing (approach is timed
+separately). For the Barrett and Shadow hands on three objects: candidates/s in one process,
+the share of the time spent in autograsp (the peer in the same run: the wrench-space hull of
+the same contacts), and the rate with 2 worker processes (each with its own pybullet client)
+against one. Goal (issue #4): >= 300 Barrett candidates/s per core on primitive objects.
+Timings on a shared 2-core machine are noisy.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import hydra
+import numpy as np
+import pandas as pd
+from omegaconf import DictConfig
+
+from experiments._tracking import tracked_run
+
+PRIMITIVES = ("sphere", "box", "cylinder", "torus", "cone")
+#: Candidates of the dissertation's tote-tool search (METHOD.md section 4; section 6.3.2).
+TOTE_CANDIDATES = 40_250
+_STATE: dict = {}
+
+
+def _models(hand_name: str, obj_name: str):
+    from taskgrasp.models.hands import HANDS
+    from taskgrasp.models.objects import get_object
+
+    key = (hand_name, obj_name)
+    if key not in _STATE:
+        hand = _STATE.get(hand_name) or HANDS[hand_name]()
+        _STATE[hand_name] = hand
+        _STATE[key] = (hand, get_object(obj_name))
+    return _STATE[key]
+
+
+def _evaluate(hand_name: str, obj_name: str, poses: np.ndarray) -> np.ndarray:
+    """Signed epsilon (NaN for a failure) of every wrist pose; in the calling process."""
+    from taskgrasp.sim import evaluate_candidate
+
+    hand, obj = _models(hand_name, obj_name)
+    return np.array([evaluate_candidate(hand, obj, T)[1].epsilon for T in poses])
+
+
+def _warm(hand_name: str, obj_name: str, pose: np.ndarray) -> int:
+    _evaluate(hand_name, obj_name, pose[None])
+    return os.getpid()
+
+
+def _candidate_poses(hand_name, obj_name, n, rng):
+    from taskgrasp.sim import approach, sample_palm_poses, wrist_from_palm
+
+    hand, obj = _models(hand_name, obj_name)
+    t0 = time.perf_counter()
+    poses = []
+    for T_palm in sample_palm_poses(obj, rng, n):
+        T = approach(hand, obj, wrist_from_palm(hand, T_palm))
+        if T is not None:
+            poses.append(T)
+    return np.array(poses), (time.perf_counter() - t0) / n
+
+
+def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> dict:
+    """Rates of one hand on one object: one process and ``workers`` processes."""
+    from taskgrasp.sim import autograsp
+
+    hand, obj = _models(hand_name, obj_name)
+    poses, t_approach = _candidate_poses(hand_name, obj_name, n, rng)
+    _evaluate(hand_name, obj_name, poses[:2])  # load hand + object in this client
+    t0 = time.perf_counter()
+    results = [autograsp(hand, obj, T) for T in poses]
+    t_auto = (time.perf_counter() - t0) / len(poses)
+    t0 = time.perf_counter()
+    eps = _evaluate(hand_name, obj_name, poses)
+    t_one = time.perf_counter() - t0
+    for _ in range(workers):  # every worker loads the models before timing
+        pool.submit(_warm, hand_name, obj_name, poses[0]).result()
+    list(pool.map(_warm, [hand_name] * workers, [obj_name] * workers, [poses[0]] * workers))
+    chunks = np.array_split(poses, workers)
+    t0 = time.perf_counter()
+    parts = list(pool.map(_evaluate, [hand_name] * workers, [obj_name] * workers, chunks))
+    t_many = time.perf_counter() - t0
+    eps_many = np.concatenate(parts)
+    failures = pd.Series([r.failure or "ok" for r in results]).value_counts().to_dict()
+    rate_one = len(poses) / t_one
+    return {
+        "hand": hand_name,
+        "object": obj_name,
+        "primitive": obj_name in PRIMITIVES,
+        "candidates": len(poses),
+        "force_closure_frac": float(np.mean(np.nan_to_num(eps, nan=-1.0) > 0)),
+        "failed": int(sum(v for k, v in failures.items() if k != "ok")),
+        "mean_contacts": float(np.mean([len(r.contacts) for r in results])),
+        "ms_approach": 1e3 * t_approach,
+        "ms_autograsp": 1e3 * t_auto,
+        "ms_candidate": 1e3 * t_one / len(poses),
+        "autograsp_share": t_auto * len(poses) / t_one,
+        "rate_1proc": rate_one,
+        f"rate_{workers}proc": len(poses) / t_many,
+        "speedup": (len(poses) / t_many) / rate_one,
+        "identical": bool(np.array_equal(eps, eps_many, equal_nan=True)),
+    }
+
+
+@hydra.main(config_path="../conf", config_name="experiment/benchmark_sim", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    import multiprocessing
+
+    b = cfg.benchmark
+    rng = np.random.default_rng(cfg.seed)
+    rows = []
+    with tracked_run(cfg) as run:
+        run.label_source("simulated")
+        ctx = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=b.workers, mp_context=ctx) as pool:
+            for hand_name in b.hands:
+                n = int(b.candidates[hand_name]) // (10 if b.quick else 1)
+                for obj_name in b.objects:
+                    rows.append(bench_pair(hand_name, obj_name, max(n, 4), rng, pool, b.workers))
+                    print(f"{hand_name} on {obj_name}: {rows[-1]['rate_1proc']:.0f} candidates/s")
+        table = pd.DataFrame(rows)
+        run.log_table(table, "candidates_per_second")
+        barrett = table[(table["hand"] == "barrett") & table["primitive"]]
+        rate = float(barrett["rate_1proc"].mean())
+        context = pd.DataFrame(
+            [
+                {
+                    "search": "tote tool, 161 thumb labels x ~250 candidates (dissertation 6.3.2)",
+                    "candidates": TOTE_CANDIDATES,
+                    "barrett_primitive_rate_per_core": rate,
+                    "seconds_one_core": TOTE_CANDIDATES / rate,
+                    "seconds_two_workers": TOTE_CANDIDATES
+                    / float(barrett[f"rate_{b.workers}proc"].mean()),
+                }
+            ]
+        )
+        run.log_table(context, "dissertation_context")
+        shadow = table[table["hand"] == "shadow"]
+        metrics = {
+            "barrett_primitive_rate_per_core_min": barrett["rate_1proc"].min(),
+            "barrett_primitive_rate_per_core_mean": barrett["rate_1proc"].mean(),
+            "shadow_rate_per_core_mean": shadow["rate_1proc"].mean(),
+            "barrett_autograsp_ms_mean": barrett["ms_autograsp"].mean(),
+            "speedup_min": table["speedup"].min(),
+            "results_identical": float(table["identical"].all()),
+        }
+        run.log_metrics(metrics)
+        with pd.option_context("display.width", 250, "display.max_columns", 30):
+            print(table.to_string(index=False, float_format="%.3g"))
+        print(
+            f"Barrett on primitives: {metrics['barrett_primitive_rate_per_core_min']:.0f}-"
+            f"{barrett['rate_1proc'].max():.0f} candidates/s per core (goal 300); autograsp "
+            f"{metrics['barrett_autograsp_ms_mean']:.2f} ms of each candidate; {b.workers} "
+            f"workers >= {metrics['speedup_min']:.2f}x one"
+            + ("  [quick: sizes too small to mean anything]" if b.quick else "")
+        )
+
+
+if __name__ == "__main__":
+    main()
