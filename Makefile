@@ -35,6 +35,8 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp run motion_effort
 	$(BIN)/taskgrasp run benchmark_kinematics
 	$(BIN)/taskgrasp run object_library
+	$(BIN)/taskgrasp run grasp_renders
+	$(BIN)/taskgrasp run benchmark_sim
 	$(BIN)/python -m reports.build
 
 report: $(STAMP)
