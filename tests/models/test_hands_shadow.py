@@ -6,14 +6,12 @@ from __future__ import annotations
 import os
 import xml.etree.ElementTree as ET
 
+import mujoco
 import numpy as np
 import pytest
 
-mujoco = pytest.importorskip("mujoco")
-pytest.importorskip("gymnasium_robotics")
-
-from taskgrasp.models.hands import HANDS, HandInputError, JointLimitError, shadow_hand  # noqa: E402
-from taskgrasp.models.hands.shadow import shadow_mjcf_path  # noqa: E402
+from taskgrasp.models.hands import HANDS, HandInputError, JointLimitError, shadow_hand
+from taskgrasp.models.hands.shadow import shadow_mjcf_path
 
 
 @pytest.fixture(scope="module")
@@ -116,7 +114,8 @@ def test_collision_primitives_are_the_mjcf_capsules_and_boxes(hand, mj):
 
 
 def test_pinocchio_model_matches(hand):
-    pin = pytest.importorskip("pinocchio")
+    import pinocchio as pin
+
     from taskgrasp.models.hands import hand_pinocchio_model
 
     pm = hand_pinocchio_model(hand)
@@ -174,7 +173,8 @@ def test_bad_input(hand):
 
 
 def test_pinocchio_mimic_model_applies_the_couplings(hand):
-    pin = pytest.importorskip("pinocchio")
+    import pinocchio as pin
+
     from taskgrasp.models.hands import hand_pinocchio_model
 
     pm = hand_pinocchio_model(hand, mimic=True)

@@ -3,18 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import pybullet as p
 import pytest
 from scipy.spatial.transform import Rotation
 
 from taskgrasp.models.hands import HANDS, hand_pinocchio_model, hand_urdf, write_hand_urdf
 
-p = pytest.importorskip("pybullet")
-
 
 def _hand(name):
-    if name == "shadow":
-        pytest.importorskip("mujoco")
-        pytest.importorskip("gymnasium_robotics")
     return HANDS[name]()
 
 
@@ -68,7 +64,8 @@ def test_pybullet_link_poses_equal_numpy_fk(name, capsules, client, tmp_path):
 
 
 def test_barrett_pinocchio_matches_fk():
-    pin = pytest.importorskip("pinocchio")
+    import pinocchio as pin
+
     hand = HANDS["barrett"]()
     pm = hand_pinocchio_model(hand)
     pd = pm.createData()

@@ -137,7 +137,8 @@ def test_export_obj_round_trips(tmp_path: Path):
 
 
 def test_exported_obj_files_load_in_pybullet(tmp_path: Path):
-    pybullet = pytest.importorskip("pybullet")
+    import pybullet
+
     obj = get_object("hammer")
     client = pybullet.connect(pybullet.DIRECT)
     try:
