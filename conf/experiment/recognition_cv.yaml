@@ -1,0 +1,58 @@
+# @package _global_
+# Grasp-type recognition cross-validation (dissertation 6.4.1): Table 2, Fig. 43 (per-type
+# rates), Fig. 33 (3-D LPP embedding), confusion matrices, Table 3 (type mapping).
+# One run evaluates every protocol x method listed under recognition (a loop), so its
+# Table 2 is complete. A Hydra sweep over the same keys gives one child run per combination:
+#   taskgrasp run recognition_cv --multirun 'recognition.protocols=[unknown_objects],[unknown_users]' \
+#       'recognition.methods=[lpp_hausdorff],[lda_final_pose_knn]'
+defaults:
+  - /common
+  - /tracking: local
+  - /dataset: glove_trajectories
+  - /protocol@protocols.known_objects: known_objects
+  - /protocol@protocols.known_objects_kfold: known_objects_kfold
+  - /protocol@protocols.unknown_objects: unknown_objects
+  - /protocol@protocols.unknown_users: unknown_users
+  - /protocol@protocols.unknown_sessions: unknown_sessions
+  - /protocol@protocols.repeated_kfold: repeated_kfold
+  - /classifier@methods.lpp_hausdorff: lpp_hausdorff
+  - /classifier@methods.lpp_hausdorff_prep: lpp_hausdorff_prep
+  - /classifier@methods.raw_hausdorff: raw_hausdorff
+  - /classifier@methods.lda_final_pose_knn: lda_final_pose_knn
+  - /classifier@methods.lda_final_pose: lda_final_pose
+  - override /hydra/launcher: local
+  - _self_
+experiment:
+  name: recognition_cv
+recognition:
+  # known objects: the quick stratified 10-fold by default; 'known_objects' is the
+  # dissertation's leave-one-trajectory-out (920 fits, about 25 min on 2 cores)
+  protocols: [known_objects_kfold, unknown_objects, unknown_users]
+  methods: [lpp_hausdorff, raw_hausdorff, lda_final_pose_knn, lda_final_pose]
+  trajectory_method: lpp_hausdorff    # "our approach" column of Table 2
+  baseline_method: lda_final_pose_knn # "LDA approach" column of Table 2
+  label_column: grasp_type            # or object, for datasets labelled by object
+  resample_hz: null                   # e.g. 100.0 for recorded data with irregular time stamps
+  n_jobs: 2                           # folds in parallel
+  embedding_per_class: 20             # trajectories per type drawn in Fig. 33
+  figure_protocol: unknown_objects    # protocol of Fig. 43 and the confusion matrices
+# The dissertation's published recognition rates (Table 2 and text of 6.4.1), by protocol.
+published:
+  known_objects: {trajectory: 0.96, final_pose: 0.94}
+  known_objects_kfold: {trajectory: 0.96, final_pose: 0.94}
+  unknown_objects: {trajectory: 0.85, final_pose: 0.74}
+  unknown_users: {trajectory: 0.61, final_pose: null}
+selection:
+  enabled: false      # nested CV over the pipeline's choices (several minutes on 2 cores)
+  outer: unknown_objects
+  inner_splits: 3
+  candidates:
+    - {name: dissertation, method: lpp_hausdorff, params: {n_components: 3, k: 5, frame_stride: 3}}
+    - {name: lpp_d5, method: lpp_hausdorff, params: {n_components: 5, k: 5, frame_stride: 3}}
+    - {name: lpp_d3_prep, method: lpp_hausdorff, params: {preprocess: {reference: start}, n_components: 3, frame_stride: 3}}
+    - {name: lpp_d3_binary_t, method: lpp_hausdorff, params: {t: .inf, n_components: 3, frame_stride: 3}}
+    # mean-of-nearest distance instead of Hausdorff (no early break: about 10x slower to score);
+    # add to the list to compare it:
+    # - {name: lpp_d3_modified, method: lpp_hausdorff, params: {metric: modified_hausdorff, frame_stride: 3}}
+    - {name: raw_hausdorff, method: raw_hausdorff, params: {}}
+    - {name: lda_final_pose, method: lda_final_pose, params: {}}
