@@ -37,6 +37,8 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp run object_library
 	$(BIN)/taskgrasp run grasp_renders
 	$(BIN)/taskgrasp run benchmark_sim
+	$(BIN)/taskgrasp run recognition_cv
+	$(BIN)/taskgrasp run benchmark_recognition
 	$(BIN)/python -m reports.build
 
 report: $(STAMP)
