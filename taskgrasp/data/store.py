@@ -6,9 +6,12 @@ Layout of one version (close to LeRobot's)::
     <root>/<name>/v<MAJOR.MINOR.PATCH>/meta/README.md          (the dataset card, optional)
     <root>/<name>/v<MAJOR.MINOR.PATCH>/data/chunk-000/file-000.parquet ...
 
-A version is written into a hidden staging folder next to it and published by one rename, so a
-reader sees either the whole version or none of it; a crash mid-write leaves only the staging
-folder, which listing ignores. Loading checks the format version, every file's sha256 and size,
+On a local disk a version is written into a hidden staging folder next to it and published by
+one rename, so a reader sees either the whole version or none of it; a crash mid-write leaves
+only the staging folder, which listing ignores. Object stores have no atomic directory rename
+(pyarrow copies object by object), so there the files are written in place and
+``meta/info.json`` last: single-object writes are atomic, and a version counts only once its
+``info.json`` exists. Loading checks the format version, every file's sha256 and size,
 the row counts and the Arrow schema (types and fixed vector lengths).
 """
 
@@ -241,18 +244,28 @@ class DatasetStore:
         if rows_per_file < 1:
             raise ValueError(f"rows_per_file must be >= 1, got {rows_per_file}")
         final = self.version_path(name, version)
-        if self._exists(final):
+        if self._exists(f"{final}/meta/info.json"):
             raise DatasetExistsError(
                 f"{ref} already exists at {final}; versions are immutable. Build a new "
                 "version instead (e.g. --version with a higher number)"
             )
+        if self._exists(final):
+            raise DatasetExistsError(
+                f"{final} holds an unfinished write of {ref} (no meta/info.json); delete that "
+                "folder, then write the version again"
+            )
         table = table.cast(expected)
-        staging = self._join(name, f".staging-{version.folder}-{uuid.uuid4().hex[:12]}")
+        renames_atomically = isinstance(self.fs, pafs.LocalFileSystem)
+        target = (  # where the files go: a staging folder, or in place on object stores
+            self._join(name, f".staging-{version.folder}-{uuid.uuid4().hex[:12]}")
+            if renames_atomically
+            else final
+        )
         try:
-            data_files = self._write_data(staging, table, rows_per_file)
+            data_files = self._write_data(target, table, rows_per_file)
             meta_files = []
             if card is not None:
-                meta_files.append(self._write_bytes(staging, "meta/README.md", card.encode()))
+                meta_files.append(self._write_bytes(target, "meta/README.md", card.encode()))
             provenance = (
                 provenance if provenance.created_at else replace(provenance, created_at=_utc_now())
             )
@@ -267,13 +280,15 @@ class DatasetStore:
                 digest=content_digest(expected, data_files),
                 provenance=provenance,
             )
-            self._write_bytes(staging, "meta/info.json", manifest.to_json().encode())
-            if self._exists(final):  # another writer published meanwhile
-                raise DatasetExistsError(f"{ref} was published by another writer meanwhile")
-            self.fs.move(staging, final)
+            self._write_bytes(target, "meta/info.json", manifest.to_json().encode())
+            if renames_atomically:
+                if self._exists(final):  # another writer published meanwhile
+                    raise DatasetExistsError(f"{ref} was published by another writer meanwhile")
+                self.fs.move(target, final)
         except BaseException:
-            if self._exists(staging):
-                self.fs.delete_dir(staging)
+            published = not renames_atomically and self._exists(f"{target}/meta/info.json")
+            if self._exists(target) and not published:
+                self.fs.delete_dir(target)
             raise
         return manifest
 

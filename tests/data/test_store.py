@@ -233,3 +233,35 @@ def test_hand_edited_manifest_digest_is_detected(tmp_path, glove_table):
 
 def test_schema_registry_contract():
     assert GLOVE_TRAJECTORIES.field("sensors").type == pa.list_(pa.float32(), 14)
+
+
+def test_in_place_writes_on_non_local_filesystems(tmp_path, glove_table, monkeypatch):
+    """Without an atomic rename (object stores) a failed write leaves nothing, and a leftover
+    folder without info.json is not a version and blocks a rewrite with a clear message."""
+    import taskgrasp.data.store as store_module
+
+    sub = pafs.SubTreeFileSystem(str(tmp_path), pafs.LocalFileSystem())
+    store = DatasetStore("remote", filesystem=sub)
+    real = store_module.pq.write_table
+    calls = {"n": 0}
+
+    def failing(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise OSError("connection reset (simulated)")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(store_module.pq, "write_table", failing)
+    with pytest.raises(OSError, match="simulated"):
+        write(store, glove_table, rows_per_file=100)
+    assert not (tmp_path / "remote" / NAME / "v1.0.0").exists()
+    monkeypatch.undo()
+    leftover = tmp_path / "remote" / NAME / "v1.0.0" / "data"
+    leftover.mkdir(parents=True)  # as after a crash that no cleanup followed
+    assert store.versions(NAME) == []
+    with pytest.raises(DatasetExistsError, match="unfinished write"):
+        write(store, glove_table)
+    leftover.rmdir()
+    leftover.parent.rmdir()
+    write(store, glove_table)
+    assert store.verify(NAME).num_rows == 300
