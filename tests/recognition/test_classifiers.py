@@ -58,8 +58,8 @@ def test_dissertation_configuration_is_d3_k5_hausdorff():
 
 # Observed on the synthetic dataset glove_trajectories@1.0.0 (recipe seed 20140501), leave one
 # object out, LPP fitted on every 3rd frame: the values these tests were written against.
-OBSERVED_UNKNOWN_OBJECTS = {"lpp_hausdorff": 0.833, "lda_final_pose_knn": 0.895,
-                            "lda_final_pose": 0.940}  # fmt: skip
+OBSERVED_UNKNOWN_OBJECTS = {"lpp_hausdorff": 0.833, "raw_hausdorff": 0.938,
+                            "lda_final_pose_knn": 0.895, "lda_final_pose": 0.940}  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -74,6 +74,7 @@ def unknown_objects():
     splits = protocol.splits(tset, np.random.default_rng(0))
     methods = {
         "lpp_hausdorff": build_method("lpp_hausdorff", frame_stride=3),
+        "raw_hausdorff": build_method("raw_hausdorff"),
         "lda_final_pose_knn": build_method("lda_final_pose_knn"),
         "lda_final_pose": build_method("lda_final_pose"),
     }
@@ -89,6 +90,12 @@ def test_unknown_objects_accuracies_are_the_observed_ones(unknown_objects):
     print({k: round(v, 3) for k, v in unknown_objects.items()})
     for name, value in OBSERVED_UNKNOWN_OBJECTS.items():
         assert unknown_objects[name] == pytest.approx(value, abs=0.01), name
+
+
+def test_trajectory_knn_in_sensor_space_beats_final_pose_lda_on_unknown_objects(unknown_objects):
+    """Hausdorff 5-NN over whole trajectories (raw sensors) vs the final-pose LDA 3-D + 5-NN
+    baseline: observed margin +0.043 (0.938 vs 0.895) on the synthetic set."""
+    assert unknown_objects["raw_hausdorff"] - unknown_objects["lda_final_pose_knn"] > 0.03
 
 
 @pytest.mark.xfail(
