@@ -38,11 +38,25 @@ def _build_thumb_placements(params: dict[str, Any], rng: np.random.Generator) ->
     return thumb_placements_table(params, rng)
 
 
+def _build_twc(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
+    from taskgrasp.tasks.datasets import twc_dataset
+
+    return twc_dataset(params, rng)
+
+
+def _build_tms(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
+    from taskgrasp.tasks.datasets import tms_dataset
+
+    return tms_dataset(params, rng)
+
+
 #: Builders by name: ``(params, rng) -> table``.
 BUILDERS: dict[str, Callable[[dict[str, Any], np.random.Generator], pa.Table]] = {
     "glove_synthetic": _build_glove_synthetic,
     "object_library": _build_object_set,
     "thumb_labels": _build_thumb_placements,
+    "simulated_twc": _build_twc,
+    "simulated_tms": _build_tms,
 }
 
 

@@ -103,3 +103,47 @@ THUMB_PLACEMENTS = pa.schema(
 
 SCHEMAS["object_set"] = OBJECT_SET
 SCHEMAS["thumb_placements"] = THUMB_PLACEMENTS
+
+#: Task wrench clusters (issue #5, eq. 3.5): one row per 100 Hz record of a simulated (or
+#: recorded) demonstration. Wrenches ``[fx, fy, fz, tx, ty, tz]`` (N, N m) in the tool (object)
+#: frame, torque about the tool's centre of mass, applied TO the tool by everything but the
+#: hand: ``wrench = contact_wrench + noncontact_wrench`` (gravity in the tool frame and the
+#: d'Alembert inertial terms). See datasets/twc/README.md.
+TWC = pa.schema(
+    [
+        pa.field("task", pa.string(), nullable=False),
+        pa.field("tool", pa.string(), nullable=False),
+        pa.field("demonstrator", pa.string(), nullable=False),
+        pa.field("trial", pa.int16(), nullable=False),
+        pa.field("step", pa.int32(), nullable=False),
+        pa.field("time_s", pa.float64(), nullable=False),
+        pa.field("wrench", pa.list_(pa.float64(), 6), nullable=False),
+        pa.field("contact_wrench", pa.list_(pa.float64(), 6), nullable=False),
+        pa.field("noncontact_wrench", pa.list_(pa.float64(), 6), nullable=False),
+        pa.field("n_contacts", pa.int16(), nullable=False),
+    ]
+)
+
+#: Task motion sequences (issue #5, eq. 3.6): the tool's pose, velocity and acceleration in the
+#: task frame (z up, origin at the task's reference point), one row per 100 Hz record.
+#: ``quaternion`` is scalar-last (x, y, z, w) of R_task_tool; velocities and accelerations are
+#: of the COM (m/s, m/s^2) and angular (rad/s, rad/s^2), task-frame components.
+TMS = pa.schema(
+    [
+        pa.field("task", pa.string(), nullable=False),
+        pa.field("tool", pa.string(), nullable=False),
+        pa.field("demonstrator", pa.string(), nullable=False),
+        pa.field("trial", pa.int16(), nullable=False),
+        pa.field("step", pa.int32(), nullable=False),
+        pa.field("time_s", pa.float64(), nullable=False),
+        pa.field("position", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("quaternion", pa.list_(pa.float64(), 4), nullable=False),
+        pa.field("velocity", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("angular_velocity", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("acceleration", pa.list_(pa.float64(), 3), nullable=False),
+        pa.field("angular_acceleration", pa.list_(pa.float64(), 3), nullable=False),
+    ]
+)
+
+SCHEMAS["twc"] = TWC
+SCHEMAS["tms"] = TMS
