@@ -28,6 +28,8 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp datasets build glove_trajectories --exist-ok
 	$(BIN)/taskgrasp datasets build object_set --exist-ok
 	$(BIN)/taskgrasp datasets build thumb_placements --exist-ok
+	$(BIN)/taskgrasp datasets build twc --exist-ok
+	$(BIN)/taskgrasp datasets build tms --exist-ok
 	$(BIN)/taskgrasp run glove_summary
 	$(BIN)/taskgrasp run benchmark_datasets
 	$(BIN)/taskgrasp run coverage_curves
@@ -37,6 +39,7 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp run object_library
 	$(BIN)/taskgrasp run grasp_renders
 	$(BIN)/taskgrasp run benchmark_sim
+	$(BIN)/taskgrasp run task_models
 	$(BIN)/taskgrasp run recognition_cv
 	$(BIN)/taskgrasp run benchmark_recognition
 	$(BIN)/python -m reports.build
