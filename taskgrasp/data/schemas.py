@@ -104,6 +104,16 @@ THUMB_PLACEMENTS = pa.schema(
 SCHEMAS["object_set"] = OBJECT_SET
 SCHEMAS["thumb_placements"] = THUMB_PLACEMENTS
 
+#: The columns that identify a 100 Hz record of a demonstration (TWC and TMS share them).
+_DEMONSTRATION_KEYS = [
+        pa.field("task", pa.string(), nullable=False),
+        pa.field("tool", pa.string(), nullable=False),
+        pa.field("demonstrator", pa.string(), nullable=False),
+        pa.field("trial", pa.int16(), nullable=False),
+        pa.field("step", pa.int32(), nullable=False),
+        pa.field("time_s", pa.float64(), nullable=False),
+]
+
 #: Task wrench clusters (issue #5, eq. 3.5): one row per 100 Hz record of a simulated (or
 #: recorded) demonstration. Wrenches ``[fx, fy, fz, tx, ty, tz]`` (N, N m) in the tool (object)
 #: frame, torque about the tool's centre of mass, applied TO the tool by everything but the
@@ -111,12 +121,7 @@ SCHEMAS["thumb_placements"] = THUMB_PLACEMENTS
 #: d'Alembert inertial terms). See datasets/twc/README.md.
 TWC = pa.schema(
     [
-        pa.field("task", pa.string(), nullable=False),
-        pa.field("tool", pa.string(), nullable=False),
-        pa.field("demonstrator", pa.string(), nullable=False),
-        pa.field("trial", pa.int16(), nullable=False),
-        pa.field("step", pa.int32(), nullable=False),
-        pa.field("time_s", pa.float64(), nullable=False),
+        *_DEMONSTRATION_KEYS,
         pa.field("wrench", pa.list_(pa.float64(), 6), nullable=False),
         pa.field("contact_wrench", pa.list_(pa.float64(), 6), nullable=False),
         pa.field("noncontact_wrench", pa.list_(pa.float64(), 6), nullable=False),
@@ -130,12 +135,7 @@ TWC = pa.schema(
 #: of the COM (m/s, m/s^2) and angular (rad/s, rad/s^2), task-frame components.
 TMS = pa.schema(
     [
-        pa.field("task", pa.string(), nullable=False),
-        pa.field("tool", pa.string(), nullable=False),
-        pa.field("demonstrator", pa.string(), nullable=False),
-        pa.field("trial", pa.int16(), nullable=False),
-        pa.field("step", pa.int32(), nullable=False),
-        pa.field("time_s", pa.float64(), nullable=False),
+        *_DEMONSTRATION_KEYS,
         pa.field("position", pa.list_(pa.float64(), 3), nullable=False),
         pa.field("quaternion", pa.list_(pa.float64(), 4), nullable=False),
         pa.field("velocity", pa.list_(pa.float64(), 3), nullable=False),
