@@ -6,63 +6,26 @@ temporary SQLite MLflow store, so the project's own stores are never touched.
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
 import mlflow
 import pytest
 
-from taskgrasp import paths
 from taskgrasp.data.manifest import Provenance
-from taskgrasp.data.store import DatasetStore
 
 pytestmark = pytest.mark.slow
 NAME = "glove_trajectories"
 
 
 @pytest.fixture
-def env(tmp_path, glove_table):
-    store = DatasetStore(tmp_path / "datasets")
-    manifest = store.write(
+def digest(experiment, glove_table):
+    """Publish the small glove table in the runner's store; its content digest."""
+    manifest = experiment.store.write(
         NAME, "1.0.0", glove_table, kind=NAME, provenance=Provenance("test", "synthetic")
     )
-    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
-    variables = dict(
-        os.environ, TASKGRASP_DATASETS=str(tmp_path / "datasets"), MLFLOW_TRACKING_URI=uri
-    )
-    mlflow.set_tracking_uri(uri)
-    return {"vars": variables, "tmp": tmp_path, "digest": manifest.digest, "uri": uri}
+    return manifest.digest
 
 
-def launch(env, *args):
-    """Run ``python -m experiments.<args>`` in the project against the test's stores."""
-    return subprocess.run(
-        [sys.executable, "-m", *args],
-        cwd=paths.project_root(),
-        env=env["vars"],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-
-
-def run_experiment(env, name, *overrides):
-    tmp = env["tmp"]
-    proc = launch(
-        env,
-        f"experiments.{name}",
-        *overrides,
-        # interpolated like the defaults, so their resolution is exercised
-        f"hydra.run.dir={tmp}/outputs/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-        f"hydra.sweep.dir={tmp}/multirun/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-    )
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    return proc
-
-
-def test_joblib_sweep_gives_one_parent_and_four_children(env):
-    proc = run_experiment(env, "glove_summary", "--multirun", "summary.max_per_type=1,2,3,4")
+def test_joblib_sweep_gives_one_parent_and_four_children(experiment, digest):
+    proc = experiment("glove_summary", "--multirun", "summary.max_per_type=1,2,3,4")
     assert "Joblib.Parallel(n_jobs=2" in proc.stdout + proc.stderr
     assert "Callback" not in proc.stderr  # Hydra turns callback errors into mere warnings
     runs = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
@@ -79,21 +42,20 @@ def test_joblib_sweep_gives_one_parent_and_four_children(env):
         assert params["dataset.params.n_subjects"] == "4"
         assert params["summary.sensors"].startswith('["thumb_mp"')
         assert child.data.tags[f"taskgrasp.dataset.{NAME}"] == f"{NAME}@1.0.0"
-        assert child.data.tags[f"taskgrasp.dataset.{NAME}.digest"] == env["digest"]
+        assert child.data.tags[f"taskgrasp.dataset.{NAME}.digest"] == digest
         assert child.data.tags["taskgrasp.data_source"] == "synthetic"
         inputs = child.inputs.dataset_inputs
         assert len(inputs) == 1
         assert inputs[0].dataset.name == f"{NAME}@1.0.0"
-        assert inputs[0].dataset.digest == env["digest"][:36]
+        assert inputs[0].dataset.digest == digest[:36]
         artifacts = {a.path for a in mlflow.MlflowClient().list_artifacts(child.info.run_id)}
         assert {"config", "tables", "figures"} <= artifacts
         assert child.data.metrics["trajectories"] == 6
 
 
-def test_single_runs_and_report(env, tmp_path):
-    run_experiment(env, "glove_summary")
-    proc = run_experiment(
-        env,
+def test_single_runs_and_report(experiment, digest, tmp_path):
+    experiment("glove_summary")
+    proc = experiment(
         "benchmark_datasets",
         "benchmark.builds=1",
         "benchmark.repeats=2",
@@ -103,7 +65,7 @@ def test_single_runs_and_report(env, tmp_path):
     assert "load with verification / bare read" in proc.stdout
     from reports.build import build_report
 
-    md_path, html_path = build_report(tmp_path / "report", env["uri"])
+    md_path, html_path = build_report(tmp_path / "report", experiment.uri)
     markdown = md_path.read_text()
     assert "## Glove grasp trajectories (dataset summary)" in markdown
     assert "SYNTHETIC data made by taskgrasp's generator" in markdown
@@ -115,13 +77,8 @@ def test_single_runs_and_report(env, tmp_path):
     assert page.count("data:image/png;base64,") == 1 and "<table" in page
 
 
-def test_missing_dataset_is_one_clear_line(env):
-    proc = launch(
-        env,
-        "experiments.glove_summary",
-        "dataset.version=7.0.0",
-        f"hydra.run.dir={env['tmp']}/outputs/missing",
-    )
+def test_missing_dataset_is_one_clear_line(experiment, digest):
+    proc = experiment("glove_summary", "dataset.version=7.0.0", check=False)
     assert proc.returncode == 1
     last = proc.stderr.strip().splitlines()[-1]
     assert last.startswith("taskgrasp: error:")
@@ -131,14 +88,13 @@ def test_missing_dataset_is_one_clear_line(env):
     assert [r.info.status for r in failed] == ["FAILED"]
 
 
-def test_failed_sweep_job_marks_the_parent_failed(env):
-    proc = launch(
-        env,
-        "experiments.glove_summary",
+def test_failed_sweep_job_marks_the_parent_failed(experiment, digest):
+    proc = experiment(
+        "glove_summary",
         "--multirun",
         "summary.max_per_type=2",
         "summary.sensors=[no_such_sensor]",
-        f"hydra.sweep.dir={env['tmp']}/multirun/failing",
+        check=False,
     )
     assert proc.returncode != 0
     runs = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")

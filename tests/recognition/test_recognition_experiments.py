@@ -7,18 +7,13 @@ stores are never touched).
 from __future__ import annotations
 
 import io
-import os
-import subprocess
-import sys
 
 import mlflow
 import numpy as np
 import pandas as pd
 import pytest
 
-from taskgrasp import paths
 from taskgrasp.data.manifest import Provenance
-from taskgrasp.data.store import DatasetStore
 from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
 
 pytestmark = pytest.mark.slow
@@ -26,34 +21,15 @@ NAME = "glove_trajectories"
 
 
 @pytest.fixture
-def env(tmp_path):
+def run(experiment):
+    """The experiment runner with a small synthetic glove dataset in its store."""
     table = generate_glove_trajectories(
         GloveSynthConfig(n_subjects=2, n_trials=1), np.random.default_rng(0)
     )
-    DatasetStore(tmp_path / "datasets").write(
+    experiment.store.write(
         NAME, "1.0.0", table, kind=NAME, provenance=Provenance("test", "synthetic")
     )
-    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
-    mlflow.set_tracking_uri(uri)
-    variables = dict(
-        os.environ, TASKGRASP_DATASETS=str(tmp_path / "datasets"), MLFLOW_TRACKING_URI=uri
-    )
-    return {"vars": variables, "tmp": tmp_path, "uri": uri}
-
-
-def run(env, name, *overrides):
-    tmp = env["tmp"]
-    command = [
-        sys.executable, "-m", f"experiments.{name}", *overrides,
-        f"hydra.run.dir={tmp}/outputs/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-        f"hydra.sweep.dir={tmp}/multirun/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-    ]  # fmt: skip
-    proc = subprocess.run(
-        command, cwd=paths.project_root(), env=env["vars"], capture_output=True, text=True,
-        timeout=600,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    return proc
+    return experiment
 
 
 def _table(run_id: str, name: str) -> pd.DataFrame:
@@ -61,9 +37,9 @@ def _table(run_id: str, name: str) -> pd.DataFrame:
     return pd.read_csv(io.StringIO(text))
 
 
-def test_recognition_cv_single_run_logs_table2_and_figures(env, tmp_path):
+def test_recognition_cv_single_run_logs_table2_and_figures(run, tmp_path):
     run(
-        env, "recognition_cv",
+        "recognition_cv",
         "recognition.protocols=[unknown_users,unknown_sessions]",
         "recognition.methods=[lpp_hausdorff_prep,lda_final_pose_knn]",
         "recognition.n_jobs=1", "recognition.figure_protocol=unknown_users",
@@ -88,15 +64,15 @@ def test_recognition_cv_single_run_logs_table2_and_figures(env, tmp_path):
             "figures/confusion_matrices.png"} <= artifacts  # fmt: skip
     from reports.build import build_report
 
-    md_path, _ = build_report(tmp_path / "report", env["uri"])
+    md_path, _ = build_report(tmp_path / "report", run.uri)
     markdown = md_path.read_text()
     assert "## Grasp-type recognition from glove trajectories" in markdown
     assert "SYNTHETIC" in markdown
 
 
-def test_recognition_cv_sweep_gives_one_child_per_method(env):
+def test_recognition_cv_sweep_gives_one_child_per_method(run):
     run(
-        env, "recognition_cv", "--multirun", "recognition.protocols=[unknown_users]",
+        "recognition_cv", "--multirun", "recognition.protocols=[unknown_users]",
         "recognition.methods=[lda_final_pose],[lda_final_pose_knn]", "recognition.n_jobs=1",
     )  # fmt: skip
     runs = mlflow.search_runs(experiment_names=["recognition_cv"], output_format="list")
@@ -107,9 +83,9 @@ def test_recognition_cv_sweep_gives_one_child_per_method(env):
                     "unknown_users.lda_final_pose_knn.accuracy"]  # fmt: skip
 
 
-def test_benchmark_recognition_small(env):
+def test_benchmark_recognition_small(run):
     proc = run(
-        env, "benchmark_recognition", "benchmark.n_trajectories=40", "benchmark.frames=30",
+        "benchmark_recognition", "benchmark.n_trajectories=40", "benchmark.frames=30",
         "benchmark.scipy_subset=10", "benchmark.lpp_frames=2000",
         "benchmark.lpp_scaling=[1000]", "benchmark.repeats=1",
     )  # fmt: skip

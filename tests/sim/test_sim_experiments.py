@@ -3,37 +3,16 @@
 from __future__ import annotations
 
 import io
-import os
-import subprocess
-import sys
 
 import mlflow
 import pandas as pd
 import pytest
 
-from taskgrasp import paths
-
 pytestmark = pytest.mark.slow
 
 
-def _run(tmp_path, name, *overrides):
-    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
-    proc = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            f"experiments.{name}",
-            *overrides,
-            f"hydra.run.dir={tmp_path}/outputs/{name}",
-        ],
-        cwd=paths.project_root(),
-        env=dict(os.environ, MLFLOW_TRACKING_URI=uri),
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    mlflow.set_tracking_uri(uri)
+def _run(experiment, name, *overrides):
+    experiment(name, *overrides)
     (run,) = mlflow.search_runs(experiment_names=[name], output_format="list")
     return run
 
@@ -43,9 +22,9 @@ def _table(run, name):
     return pd.read_csv(io.StringIO(text))
 
 
-def test_benchmark_sim_parallel_equals_serial_and_finds_force_closure(tmp_path):
+def test_benchmark_sim_parallel_equals_serial_and_finds_force_closure(experiment):
     run = _run(
-        tmp_path,
+        experiment,
         "benchmark_sim",
         "benchmark.quick=true",
         "benchmark.hands=[barrett]",
@@ -59,9 +38,9 @@ def test_benchmark_sim_parallel_equals_serial_and_finds_force_closure(tmp_path):
     assert run.data.tags["taskgrasp.data_source"] == "simulated"
 
 
-def test_grasp_renders_logs_a_force_closure_grasp_and_its_scenes(tmp_path):
+def test_grasp_renders_logs_a_force_closure_grasp_and_its_scenes(experiment):
     run = _run(
-        tmp_path,
+        experiment,
         "grasp_renders",
         "renders.hands=[barrett]",
         "renders.objects=[mug]",
