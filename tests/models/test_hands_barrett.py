@@ -61,7 +61,7 @@ def test_structure(hand):
     )
     assert hand.thumb_tip_frame == "f3_tip"
     assert hand.fingertip_frames == ("f1_tip", "f2_tip", "f3_tip")
-    assert hand.palm_links == ("palm",)
+    assert hand.palm_links == ("palm", "f1_knuckle", "f2_knuckle", "f3_knuckle")
     assert "f3_spread" not in hand.joint_names  # the thumb has no spread joint
 
 

@@ -308,7 +308,10 @@ def barrett_bh8_280() -> HandModel:
         motor_matrix=M,
         couplings=couplings,
         grasp_types=("power", "power_sphere", "precision", "precision_sphere", "lateral_pinch"),
-        palm_links=("palm",),
+        # the knuckle (spread) links lie on the palm face and only turn about its normal: an
+        # object pressed against the palm touches them first (they stand 24 mm proud of the
+        # palm box), so power grasps count them as palm contacts (Table 3)
+        palm_links=("palm", "f1_knuckle", "f2_knuckle", "f3_knuckle"),
         fingertip_frames=("f1_tip", "f2_tip", "f3_tip"),
         thumb_tip_frame="f3_tip",
         source="MODELS.md (Barrett BH8-280 DH, ranges, transmission, masses); dissertation 6.3, "

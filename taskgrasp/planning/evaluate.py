@@ -1,0 +1,203 @@
+"""One planner evaluation: wrist pose + pre-grasp -> autograsp -> contacts -> scores.
+
+Every planner (thumb grid, coarse-to-fine, the GraspIt!-style annealer) calls the same
+:class:`Evaluator`, which counts each call as one evaluation whatever its outcome (a pose in
+collision costs an evaluation too), so their budgets compare directly.
+
+Scores of a closed grasp (dissertation chapter 4): the L1 epsilon and the volume of its grasp
+wrench space (mu = 0.9, 8-edge pyramids, 6.4.2), and when a task wrench cluster is given the
+task coverage ``Q(G, k0)`` (eq. 4.9) at ``k0 = min(max ||f_task||, f_max)`` (eq. 4.10).
+
+Grasp-type constraints (dissertation Table 3): power types need a palm contact, precision
+types (and the lateral pinch) forbid one; a candidate of the wrong type is rejected with the
+reason ``palm_required`` / ``palm_forbidden`` and gets no score.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from taskgrasp.recognition.type_mapping import BARRETT_TYPES
+from taskgrasp.sim.autograsp import autograsp
+from taskgrasp.sim.contacts import Contacts
+
+from .thumb import PlanningInputError
+
+__all__ = ["REJECTIONS", "Evaluation", "Evaluator", "TaskWrenches"]
+
+#: Why a candidate has no score: autograsp failures, type violations, no wrench space.
+REJECTIONS = (
+    "initial_collision",
+    "no_contact",
+    "palm_required",
+    "palm_forbidden",
+    "degenerate",
+)
+
+
+@dataclass(frozen=True, eq=False)
+class TaskWrenches:
+    """A task wrench cluster ready for coverage: object frame, torque / characteristic length.
+
+    Attributes
+    ----------
+    task : str
+    wrenches : (L, 6) array
+        ``[f (N), t / char_length (N)]`` about the object's COM, object (tool) frame.
+    k0 : float
+        N, ``min(max ||f||, f_max)`` (eq. 4.10).
+    source : str
+        Data source of the cluster (``simulated`` / ``recorded`` / ``synthetic``).
+    """
+
+    task: str
+    wrenches: np.ndarray
+    k0: float
+    source: str = "simulated"
+
+    @classmethod
+    def from_twc(cls, task: str, wrench, char_length: float, *, f_max: float, source: str):
+        """From raw TWC rows ``(L, 6)`` in N and N m (tool frame, about the COM)."""
+        from taskgrasp.wrench import k0
+
+        w = np.array(wrench, dtype=float)
+        if w.ndim != 2 or w.shape[1] != 6 or len(w) == 0:
+            raise PlanningInputError(f"task {task!r}: expected (L, 6) wrenches; found {w.shape}")
+        w[:, 3:] /= char_length
+        return cls(task, w, float(k0(w, f_max)), source)
+
+
+@dataclass(eq=False)
+class Evaluation:
+    """The outcome of one evaluated candidate.
+
+    Attributes
+    ----------
+    T_object_wrist : (4, 4) array
+        Wrist pose in the object frame (m).
+    q_start, q : (n_joints,) arrays
+        Pre-grasp and closed joint vectors (rad).
+    contacts : Contacts
+        Object-frame contacts after closing.
+    rejected : str or None
+        ``None`` for a scored grasp, else one of :data:`REJECTIONS`.
+    epsilon, volume, coverage : float
+        L1 epsilon (negative = not force closure), GWS volume, ``Q(G, k0)`` (NaN without a task
+        or when rejected).
+    force_closure : bool
+    palm_contact : bool
+    index : int
+        Evaluation number within its :class:`Evaluator` (0-based: the budget spent so far).
+    meta : dict
+        The planner's own coordinates of the candidate (label, pitch, flexion, ...).
+    """
+
+    T_object_wrist: np.ndarray
+    q_start: np.ndarray
+    q: np.ndarray
+    contacts: Contacts
+    rejected: str | None
+    epsilon: float = float("nan")
+    volume: float = float("nan")
+    coverage: float = float("nan")
+    force_closure: bool = False
+    palm_contact: bool = False
+    index: int = -1
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def scored(self) -> bool:
+        return self.rejected is None
+
+
+class Evaluator:
+    """Scores candidates of one hand on one object for one grasp type (and task).
+
+    Parameters
+    ----------
+    hand : HandModel
+    obj : ObjectModel
+    grasp_type : str or None
+        A Barrett type name of :data:`~taskgrasp.recognition.type_mapping.BARRETT_TYPES`
+        (the Shadow hand uses the same palm rule), or ``None`` for no type constraint (the
+        GraspIt!-style baseline).
+    task : TaskWrenches, optional
+        Enables the coverage score.
+    mu, m : float, int
+        Friction coefficient and friction-pyramid edges (6.4.2: 0.9 and 8).
+    self_collision : bool
+        Passed to autograsp (the Shadow hand needs it).
+    """
+
+    def __init__(
+        self,
+        hand,
+        obj,
+        grasp_type: str | None,
+        task: TaskWrenches | None = None,
+        *,
+        mu: float = 0.9,
+        m: int = 8,
+        self_collision: bool | None = None,
+    ):
+        if grasp_type is not None and grasp_type not in BARRETT_TYPES:
+            raise PlanningInputError(
+                f"grasp type {grasp_type!r} is unknown; expected one of "
+                f"{', '.join(BARRETT_TYPES)} (human types map to these: "
+                "taskgrasp.recognition.type_mapping)."
+            )
+        self.hand, self.obj, self.task = hand, obj, task
+        self.grasp_type = grasp_type
+        self.mu, self.m = mu, m
+        self.self_collision = hand.name == "shadow_hand" if self_collision is None else bool(
+            self_collision
+        )
+        self.n_evaluations = 0
+
+    @property
+    def needs_palm(self) -> bool:
+        """The grasp type requires a palm contact (power types)."""
+        return self.grasp_type is not None and BARRETT_TYPES[self.grasp_type].palm_contact
+
+    def _palm_rule(self, palm: bool) -> str | None:
+        if self.grasp_type is None:
+            return None
+        need = BARRETT_TYPES[self.grasp_type].palm_contact
+        if need and not palm:
+            return "palm_required"
+        if not need and palm:
+            return "palm_forbidden"
+        return None
+
+    def __call__(self, T_object_wrist, q_start, **meta) -> Evaluation:
+        """Evaluate one candidate (costs one evaluation)."""
+        from taskgrasp.wrench import DegenerateGraspError, coverage_curve
+
+        index = self.n_evaluations
+        self.n_evaluations += 1
+        res = autograsp(
+            self.hand, self.obj, T_object_wrist, q_start, self_collision=self.self_collision
+        )
+        out = Evaluation(res.T_object_wrist, res.q_start, res.q, res.contacts, res.failure,
+                         index=index, meta=meta)  # fmt: skip
+        if res.failure is not None:
+            return out
+        out.palm_contact = res.contacts.has_palm
+        out.rejected = self._palm_rule(out.palm_contact)
+        if out.rejected is not None:
+            return out
+        try:
+            gws = res.contacts.wrench_space(
+                self.obj.characteristic_length, mu=self.mu, m=self.m, check_inward=False
+            )
+        except DegenerateGraspError:
+            out.rejected = "degenerate"
+            return out
+        out.epsilon = float(gws.epsilon)
+        out.volume = float(gws.volume)
+        out.force_closure = bool(gws.force_closure)
+        if self.task is not None:
+            out.coverage = float(coverage_curve(gws, self.task.wrenches)(self.task.k0))
+        return out

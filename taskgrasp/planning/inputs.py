@@ -1,0 +1,159 @@
+"""What a plan reads: thumb labels, the task's wrench cluster and motion, the arm.
+
+Labels come from the ``thumb_placements`` dataset (built on first use: it takes seconds), the
+task from the ``twc`` and ``tms`` datasets (``taskgrasp datasets build twc`` / ``tms``; they
+simulate every task, about a minute and a half each), the arm from ``conf/arm/<name>.yaml``.
+Versions default to the recipes in ``conf/dataset/``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from taskgrasp import paths
+from taskgrasp.data.errors import DatasetNotFoundError
+from taskgrasp.models.objects.labels import ThumbLabels
+
+from .evaluate import TaskWrenches
+from .thumb import PlanningInputError
+
+__all__ = ["ArmSetup", "default_ref", "load_arm", "load_labels", "load_task", "load_task_motion"]
+
+#: Datasets cheap enough to build on first use.
+_AUTO_BUILD = ("thumb_placements",)
+
+
+def default_ref(name: str) -> str:
+    """``name@version`` of the recipe ``conf/dataset/<name>.yaml``."""
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.load(paths.conf_dir() / "dataset" / f"{name}.yaml")
+    return f"{name}@{cfg.version}"
+
+
+def _table(store, name: str, ref: str | None = None):
+    ref = ref or default_ref(name)
+    try:
+        return store.load(ref), store.manifest(ref)
+    except DatasetNotFoundError:
+        if name not in _AUTO_BUILD:
+            raise DatasetNotFoundError(
+                f"{ref} is not in {store.root}; build it with `taskgrasp datasets build {name}`"
+            ) from None
+    from taskgrasp.cli import load_recipe
+    from taskgrasp.data.recipes import build_dataset
+
+    recipe = load_recipe(name, ref.split("@")[1], [])
+    build_dataset(store, recipe, code_commit=paths.code_commit())
+    return store.load(ref), store.manifest(ref)
+
+
+def load_labels(store, object_name: str, ref: str | None = None) -> ThumbLabels:
+    """The thumb labels of one object from the ``thumb_placements`` dataset."""
+    import pyarrow.compute as pc
+
+    table, _ = _table(store, "thumb_placements", ref)
+    rows = table.filter(pc.equal(table["object"], object_name)).sort_by("label_id")
+    if rows.num_rows == 0:
+        known = sorted(set(table["object"].to_pylist()))
+        raise PlanningInputError(
+            f"object {object_name!r} has no thumb labels; labelled objects: {', '.join(known)}"
+        )
+
+    def vec(col):
+        return rows[col].combine_chunks().flatten().to_numpy().reshape(-1, 3)
+
+    return ThumbLabels(
+        object=object_name,
+        positions=vec("position"),
+        normals=vec("normal"),
+        directions=vec("direction"),
+        axes=np.array(rows["axis"].to_pylist()),
+        regions=np.array(rows["region"].to_pylist()),
+        sources=np.array(rows["source"].to_pylist()),
+    )
+
+
+def load_task(
+    store, task: str, obj, *, f_max: float, n: int = 500, seed: int = 0, ref: str | None = None
+) -> TaskWrenches:
+    """The task wrench cluster of ``task`` (twc dataset), down-sampled to ``n`` (seeded),
+    torques divided by the object's characteristic length."""
+    import pyarrow.compute as pc
+
+    from taskgrasp.tasks.sampling import downsample
+    from taskgrasp.tasks.twc import twc_arrays
+
+    table, manifest = _table(store, "twc", ref)
+    tasks = sorted(set(table["task"].to_pylist()))
+    if task not in tasks:
+        raise PlanningInputError(f"task {task!r} is not in {manifest.ref}; tasks: {', '.join(tasks)}")
+    rows = table.filter(pc.equal(table["task"], task))
+    tool = rows["tool"][0].as_py()
+    if tool != obj.name:
+        raise PlanningInputError(
+            f"task {task!r} was demonstrated with {tool!r}, not {obj.name!r}; its wrenches are "
+            f"in {tool!r}'s frame. Plan on object={tool} (or demonstrate the task with your object)."
+        )
+    w = downsample(twc_arrays(rows), n, np.random.default_rng(seed))
+    return TaskWrenches.from_twc(
+        task, w, obj.characteristic_length, f_max=f_max, source=manifest.provenance.source
+    )
+
+
+def load_task_motion(store, task: str, *, twc_ref: str | None = None, tms_ref: str | None = None):
+    """The first demonstration of ``task`` as a TaskMotion (tms + twc datasets)."""
+    import pyarrow.compute as pc
+
+    from taskgrasp.tasks.tms import task_motion
+
+    tms, _ = _table(store, "tms", tms_ref)
+    twc, _ = _table(store, "twc", twc_ref)
+    rows = tms.filter(pc.equal(tms["task"], task))
+    if rows.num_rows == 0:
+        raise PlanningInputError(f"task {task!r} has no motion in the tms dataset")
+    first = rows.sort_by([("demonstrator", "ascending"), ("trial", "ascending")])
+    return task_motion(
+        tms, twc, task, first["demonstrator"][0].as_py(), int(first["trial"][0].as_py())
+    )
+
+
+@dataclass(frozen=True)
+class ArmSetup:
+    """An arm, where the task is in its base frame and what it carries (``conf/arm``)."""
+
+    name: str
+    spec: object
+    T_base_task: np.ndarray
+    T_flange_wrist: np.ndarray
+    hand_payload: object
+    weights: tuple
+    max_step: float
+
+
+def load_arm(name: str) -> ArmSetup:
+    """Read ``conf/arm/<name>.yaml`` (the same file the Hydra experiments use)."""
+    from omegaconf import OmegaConf
+
+    from taskgrasp.models.arms import ARMS, Payload
+
+    path = paths.conf_dir() / "arm" / f"{name}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in path.parent.glob("*.yaml"))
+        raise PlanningInputError(f"arm {name!r} is unknown; expected one of {', '.join(known)}")
+    cfg = OmegaConf.load(path)
+    spec = ARMS[cfg.name](pedestal=cfg.pedestal) if "pedestal" in cfg else ARMS[cfg.name]()
+
+    def translation(xyz):
+        T = np.eye(4)
+        T[:3, 3] = np.asarray(list(xyz), float)
+        return T
+
+    hand = Payload(float(cfg.hand.mass), tuple(float(c) for c in cfg.hand.com), None,
+                   str(cfg.hand.name))  # fmt: skip
+    return ArmSetup(
+        name, spec, translation(cfg.task_origin), translation(cfg.flange_to_wrist), hand,
+        tuple(float(w) for w in cfg.weights), float(cfg.max_step),
+    )  # fmt: skip

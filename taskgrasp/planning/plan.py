@@ -1,0 +1,346 @@
+"""``plan``: object + task + hand + human cues -> ranked grasps (the planner's front door).
+
+    from taskgrasp.planning import plan
+    result = plan("mug", "barrett", task="mug_lift_pour", grasp_type="power", rank="coverage")
+    result.grasps[0].T_object_wrist
+
+Planners (:data:`PLANNERS`): ``thumb_grid`` (every thumb label x the 5-degree grid,
+dissertation 6.3), ``thumb_refine`` (coarse-to-fine over the same grid, far fewer
+evaluations), ``graspit_sa`` (the unconstrained GraspIt!-style simulated-annealing baseline;
+``budget`` evaluations). All are charged one evaluation per candidate.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .evaluate import Evaluation, Evaluator, TaskWrenches
+from .search import coarse_to_fine, grid_search, score_key, spread_stage
+from .select import rank as rank_grasps
+from .thumb import PlanningInputError, SearchGrid
+
+__all__ = ["PLANNERS", "PlanResult", "PlannedGrasp", "plan", "resolve_type"]
+
+PLANNERS = ("thumb_grid", "thumb_refine", "graspit_sa")
+
+#: Hand registry keys by model name (for worker processes and tables).
+_HAND_KEYS = {"barrett_bh8_280": "barrett", "shadow_hand": "shadow", "parallel_jaw": "parallel_jaw"}
+
+
+@dataclass(frozen=True, eq=False)
+class PlannedGrasp:
+    """One ranked grasp (all poses in the object frame, metres and radians).
+
+    ``label``/``sign``/``pitch``/``flexion``/``spread`` are the thumb-constrained coordinates
+    (-1/NaN for the unconstrained baseline); ``effort`` is ``Q_e`` (NaN when not computed or
+    unreachable); ``evaluation`` is the candidate's position in the planner's evaluation order.
+    """
+
+    hand: str
+    object: str
+    task: str | None
+    grasp_type: str | None
+    rank: int
+    T_object_wrist: np.ndarray
+    q_start: np.ndarray
+    q: np.ndarray
+    contacts: object
+    epsilon: float
+    volume: float
+    coverage: float
+    effort: float
+    force_closure: bool
+    palm_contact: bool
+    evaluation: int
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def label(self) -> int:
+        return int(self.meta.get("label", -1))
+
+
+@dataclass(eq=False)
+class PlanResult:
+    """Everything a plan produced.
+
+    Attributes
+    ----------
+    grasps : list of PlannedGrasp
+        The top ``top_n`` force-closure grasps, best first.
+    evaluations : list of Evaluation
+        Every evaluated candidate in evaluation order (the budget spent is its length).
+    seconds : float
+        Wall time of the search (s), selection and effort included.
+    task_wrenches : TaskWrenches or None
+    config : dict
+        The plan's arguments (for provenance).
+    """
+
+    object: str
+    hand: str
+    task: str | None
+    grasp_type: str | None
+    planner: str
+    rank: str
+    grasps: list
+    evaluations: list
+    seconds: float
+    task_wrenches: TaskWrenches | None = None
+    config: dict = field(default_factory=dict)
+
+    @property
+    def n_evaluations(self) -> int:
+        return len(self.evaluations)
+
+    @property
+    def evaluations_to_best(self) -> int:
+        """Evaluations spent until the best grasp (by this plan's ranking) was first seen."""
+        return self.grasps[0].evaluation + 1 if self.grasps else -1
+
+    def rejections(self) -> Counter:
+        """Why candidates got no score (plus ``not_force_closure`` and ``ok``)."""
+        c = Counter()
+        for e in self.evaluations:
+            c[e.rejected or ("ok" if e.force_closure else "not_force_closure")] += 1
+        return c
+
+    def table(self):
+        """The ranked grasps as a DataFrame (one row per grasp)."""
+        import pandas as pd
+
+        rows = []
+        for g in self.grasps:
+            m = g.meta
+            rows.append(
+                dict(rank=g.rank, label=g.label, sign=m.get("sign", 0),
+                     pitch_deg=np.rad2deg(m.get("pitch", np.nan)),
+                     flexion=m.get("flexion", np.nan), spread=m.get("spread", np.nan),
+                     epsilon=g.epsilon, volume=g.volume, coverage=g.coverage, effort=g.effort,
+                     palm=g.palm_contact, contacts=len(g.contacts), evaluation=g.evaluation)
+            )  # fmt: skip
+        return pd.DataFrame(rows)
+
+
+def resolve_type(hand, grasp_type: str | None) -> str | None:
+    """A robot grasp type from a robot or human type name (Table 3), validated for ``hand``."""
+    from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
+
+    if grasp_type is None or grasp_type in BARRETT_TYPES:
+        return grasp_type
+    if grasp_type in HUMAN_TO_BARRETT:
+        return HUMAN_TO_BARRETT[grasp_type]
+    raise PlanningInputError(
+        f"grasp type {grasp_type!r} is unknown; robot types: {', '.join(BARRETT_TYPES)}; "
+        f"human types: {', '.join(HUMAN_TO_BARRETT)}"
+    )
+
+
+def _grid_chunk(args) -> list[Evaluation]:
+    """Worker: stage 1 of the grid for some labels (a fresh process, its own pybullet)."""
+    from taskgrasp.models.hands import HANDS
+
+    hand_key, obj, grasp_type, task, labels, grid, ids, both, sphere = args
+    ev = Evaluator(HANDS[hand_key](), obj, grasp_type, task)
+    return grid_search(ev, labels, grid, label_ids=ids, both_directions=both,
+                       search_spread=sphere, stage1_only=True)  # fmt: skip
+
+
+def _parallel_grid(ev, labels, grid, ids, both, sphere, n_jobs, bar) -> list[Evaluation]:
+    import multiprocessing as mp
+
+    hand_key = _HAND_KEYS[ev.hand.name]
+    chunks = [ids[i : i + 4] for i in range(0, len(ids), 4)]
+    args = [(hand_key, ev.obj, ev.grasp_type, ev.task, labels, grid, c, both, sphere)
+            for c in chunks]  # fmt: skip
+    out = []
+    with ProcessPoolExecutor(n_jobs, mp_context=mp.get_context("spawn")) as pool:
+        for chunk in pool.map(_grid_chunk, args):
+            out += chunk
+            if bar is not None:
+                bar.update(len(chunk))
+    for i, e in enumerate(out):  # one evaluation order, as if run in one process
+        e.index = i
+    ev.n_evaluations = len(out)
+    return out
+
+
+def _effort(grasps, motion, arm) -> np.ndarray:
+    from taskgrasp.kinematics.effort import grasp_motion_effort
+
+    out = np.full(len(grasps), np.nan)
+    for i, g in enumerate(grasps):
+        r = grasp_motion_effort(
+            arm.spec, motion.times, motion.T_task_object, g.T_object_wrist,
+            T_base_task=arm.T_base_task, T_flange_wrist=arm.T_flange_wrist,
+            hand=arm.hand_payload, tool_mass=motion.tool_mass, wrench_object=motion.wrench,
+            weights=list(arm.weights), max_step=arm.max_step,
+        )  # fmt: skip
+        out[i] = r.q_e if r.feasible else np.nan
+    return out
+
+
+def plan(
+    object: str,
+    hand: str = "barrett",
+    task: str | None = None,
+    grasp_type: str | None = "power",
+    *,
+    planner: str = "thumb_grid",
+    rank: str | None = None,
+    top_n: int = 5,
+    seed: int = 0,
+    grid: SearchGrid | None = None,
+    max_labels: int | None = None,
+    both_directions: bool = True,
+    budget: int = 2000,
+    arm: str | None = None,
+    effort_top: int = 10,
+    weight: float = 0.5,
+    threshold: float = 0.9,
+    twc_samples: int = 500,
+    f_max: float | None = None,
+    n_jobs: int = 1,
+    store=None,
+    obj=None,
+    progress: bool = False,
+) -> PlanResult:
+    """Plan grasps of ``object`` with ``hand`` for ``task``.
+
+    Parameters
+    ----------
+    object : str
+        Object library name (``taskgrasp.models.objects.OBJECTS``).
+    hand : str
+        ``barrett`` or ``shadow`` (``taskgrasp.models.hands.HANDS``).
+    task : str, optional
+        A task of the ``twc`` dataset demonstrated with this object; enables coverage.
+    grasp_type : str or None
+        Robot type (``power``, ``power_sphere``, ``precision``, ``precision_sphere``,
+        ``lateral_pinch``) or a human type mapped by Table 3; None = unconstrained.
+    planner : str
+        One of :data:`PLANNERS`.
+    rank : str, optional
+        ``epsilon``, ``coverage``, ``weighted`` or ``serial``; default coverage with a task,
+        else epsilon.
+    top_n : int
+        Grasps kept.
+    seed : int
+        Seeds the TWC down-sampling and the annealer.
+    grid : SearchGrid, optional
+        Thumb grid (default: 5 degrees, see :class:`SearchGrid`; the Shadow hand's default
+        uses eigengrasp amplitudes 0..2 in steps of 0.1).
+    max_labels : int, optional
+        Use at most this many labels, evenly spread (default: all).
+    both_directions : bool
+        Also try the thumb along ``-d``.
+    budget : int
+        Evaluations of ``graspit_sa``.
+    arm : str, optional
+        ``conf/arm`` name: computes the motion effort Q_e of the ``effort_top`` best grasps
+        by coverage (needs the task's motion in the ``tms`` dataset).
+    weight, threshold : float
+        Of the ``weighted`` and ``serial`` rankings.
+    twc_samples : int
+        Task wrenches kept by random down-sampling (seeded).
+    f_max : float, optional
+        Hand force cap of k0 (N); default the hand's ``f_max`` (Barrett 20 N) else no cap.
+    n_jobs : int
+        Processes of the ``thumb_grid`` stage 1 (labels split in chunks of 4).
+    store : DatasetStore, optional
+        Default: the project's datasets folder.
+    obj : ObjectModel, optional
+        Use this model instead of the library's (e.g. a scaled object); ``object`` names it.
+    progress : bool
+        Show a progress bar.
+    """
+    from taskgrasp import paths
+    from taskgrasp.data.store import DatasetStore
+    from taskgrasp.models.hands import HANDS
+    from taskgrasp.models.objects import OBJECTS, get_object
+
+    from .inputs import load_arm, load_labels, load_task, load_task_motion
+
+    if obj is None and object not in OBJECTS:
+        raise PlanningInputError(f"object {object!r} is unknown; objects: {', '.join(OBJECTS)}")
+    if hand not in HANDS or hand == "parallel_jaw":
+        raise PlanningInputError(f"hand {hand!r} is not plannable; hands: barrett, shadow")
+    if planner not in PLANNERS:
+        raise PlanningInputError(f"planner {planner!r} is unknown; planners: {', '.join(PLANNERS)}")
+    if top_n < 1 or n_jobs < 1 or budget < 1:
+        raise PlanningInputError("top_n, n_jobs and budget must be >= 1")
+    rank = rank or ("coverage" if task else "epsilon")
+    t0 = time.perf_counter()
+    store = store or DatasetStore(paths.datasets_root())
+    obj = obj if obj is not None else get_object(object)
+    model = HANDS[hand]()
+    robot_type = resolve_type(model, grasp_type)
+    if f_max is None:
+        f_max = float((model.extra or {}).get("f_max", np.inf))
+    wrenches = load_task(store, task, obj, f_max=f_max, n=twc_samples, seed=seed) if task else None
+    ev = Evaluator(model, obj, None if planner == "graspit_sa" else robot_type, wrenches)
+    if grid is None:
+        grid = SearchGrid() if hand == "barrett" else SearchGrid(flexion=(0.0, 2.0),
+                                                                 flexion_step=0.1,
+                                                                 spread=(0.0, 1.0),
+                                                                 spread_step=0.1,
+                                                                 stage1_spread=0.5)  # fmt: skip
+    sphere = robot_type is not None and robot_type.endswith("sphere")
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(desc=f"plan {object} {hand}", unit="cand")
+    tick = bar.update if bar is not None else None
+    if planner == "graspit_sa":
+        from .annealing import anneal
+
+        evals = anneal(ev, budget=budget, seed=seed, progress=tick)
+    else:
+        labels = load_labels(store, object) if obj.name == object else load_labels(store, obj.name)
+        ids = list(range(len(labels)))
+        if max_labels is not None and max_labels < len(ids):
+            ids = [int(i) for i in np.linspace(0, len(ids) - 1, max_labels).round()]
+        if planner == "thumb_refine":
+            evals = coarse_to_fine(ev, labels, grid, label_ids=ids, both_directions=both_directions,
+                                   search_spread=sphere, progress=tick)  # fmt: skip
+        elif n_jobs > 1:
+            evals = _parallel_grid(ev, labels, grid, ids, both_directions, sphere, n_jobs, bar)
+            if sphere:
+                evals += spread_stage(ev, labels, evals, grid, 5, tick)
+                for i, e in enumerate(evals):
+                    e.index = i
+        else:
+            evals = grid_search(ev, labels, grid, label_ids=ids, both_directions=both_directions,
+                                search_spread=sphere, progress=tick)  # fmt: skip
+    if bar is not None:
+        bar.close()
+    good = [e for e in evals if e.scored and e.force_closure]
+    if rank in ("weighted", "serial") and arm is None:
+        raise PlanningInputError(f"rank={rank} needs the motion effort: give arm=puma560 (or another)")
+    effort = np.full(len(good), np.nan)
+    if arm is not None and task is not None and good:
+        by_cov = sorted(range(len(good)), key=lambda i: score_key(good[i]), reverse=True)
+        top = by_cov[:effort_top]
+        good_top = [good[i] for i in top]
+        q_e = _effort(good_top, load_task_motion(store, task), load_arm(arm))
+        good, effort = good_top, q_e
+    order = rank_grasps(good, rank, effort=effort, weight=weight, threshold=threshold) if good else []
+    grasps = [
+        PlannedGrasp(model.name, object, task, robot_type, r, good[i].T_object_wrist,
+                     good[i].q_start, good[i].q, good[i].contacts, good[i].epsilon,
+                     good[i].volume, good[i].coverage, float(effort[i]), good[i].force_closure,
+                     good[i].palm_contact, good[i].index, dict(good[i].meta))
+        for r, i in enumerate(order[:top_n])
+    ]  # fmt: skip
+    config = dict(object=object, hand=hand, task=task, grasp_type=grasp_type, planner=planner,
+                  rank=rank, top_n=top_n, seed=seed, max_labels=max_labels,
+                  both_directions=both_directions, budget=budget, arm=arm,
+                  effort_top=effort_top, weight=weight, threshold=threshold,
+                  twc_samples=twc_samples, f_max=f_max, grid=grid.__dict__)  # fmt: skip
+    return PlanResult(object, model.name, task, robot_type, planner, rank, grasps, evals,
+                      time.perf_counter() - t0, wrenches, config)  # fmt: skip
