@@ -147,3 +147,44 @@ TMS = pa.schema(
 
 SCHEMAS["twc"] = TWC
 SCHEMAS["tms"] = TMS
+
+#: Planned grasps (issue #8): one row per kept grasp of one plan, best first (``rank`` 0).
+#: Poses in the object frame (m, rad): ``T_object_wrist`` row-major 4 x 4; ``q_start``/``q``
+#: the hand's joint vectors (length = the hand's joints); thumb coordinates ``label`` (-1 for
+#: the unconstrained baseline), ``thumb_sign``, ``pitch``, ``flexion``, ``spread``; contacts on
+#: the object with inward unit normals. ``coverage`` is Q(G, k0) (NaN without a task),
+#: ``effort`` Q_e (NaN when not computed or unreachable). ``evaluation`` = the candidate's
+#: position in the plan's evaluation order, ``evaluations`` = the plan's whole budget.
+GRASPS = pa.schema(
+    [
+        pa.field("object", pa.string(), nullable=False),
+        pa.field("hand", pa.string(), nullable=False),
+        pa.field("task", pa.string(), nullable=True),
+        pa.field("grasp_type", pa.string(), nullable=True),
+        pa.field("planner", pa.string(), nullable=False),
+        pa.field("rank_by", pa.string(), nullable=False),
+        pa.field("rank", pa.int32(), nullable=False),
+        pa.field("label", pa.int32(), nullable=False),
+        pa.field("thumb_sign", pa.int8(), nullable=False),
+        pa.field("pitch", pa.float64(), nullable=False),
+        pa.field("flexion", pa.float64(), nullable=False),
+        pa.field("spread", pa.float64(), nullable=False),
+        pa.field("T_object_wrist", pa.list_(pa.float64(), 16), nullable=False),
+        pa.field("q_start", pa.list_(pa.float64()), nullable=False),
+        pa.field("q", pa.list_(pa.float64()), nullable=False),
+        pa.field("epsilon", pa.float64(), nullable=False),
+        pa.field("volume", pa.float64(), nullable=False),
+        pa.field("coverage", pa.float64(), nullable=False),
+        pa.field("k0", pa.float64(), nullable=False),
+        pa.field("effort", pa.float64(), nullable=False),
+        pa.field("force_closure", pa.bool_(), nullable=False),
+        pa.field("palm_contact", pa.bool_(), nullable=False),
+        pa.field("contact_points", pa.list_(pa.list_(pa.float64(), 3)), nullable=False),
+        pa.field("contact_normals", pa.list_(pa.list_(pa.float64(), 3)), nullable=False),
+        pa.field("contact_links", pa.list_(pa.string()), nullable=False),
+        pa.field("evaluation", pa.int32(), nullable=False),
+        pa.field("evaluations", pa.int32(), nullable=False),
+    ]
+)
+
+SCHEMAS["grasps"] = GRASPS

@@ -63,6 +63,9 @@ class PlannedGrasp:
     def label(self) -> int:
         return int(self.meta.get("label", -1))
 
+    #: A planned grasp is a closed grasp (the renderers read ``failure`` like a GraspResult's).
+    failure = None
+
 
 @dataclass(eq=False)
 class PlanResult:
@@ -294,7 +297,7 @@ def plan(
     if progress:
         from tqdm.auto import tqdm
 
-        bar = tqdm(desc=f"plan {object} {hand}", unit="cand")
+        bar = tqdm(desc=f"plan {object} {hand}", unit="cand", disable=None, mininterval=0.5)
     tick = bar.update if bar is not None else None
     if planner == "graspit_sa":
         from .annealing import anneal

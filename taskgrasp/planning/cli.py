@@ -1,0 +1,116 @@
+"""``taskgrasp plan key=value ...``: plan, print the ranked grasps, render them, save them.
+
+    taskgrasp plan object=mug task=pour hand=barrett
+    taskgrasp plan object=light_bulb task=bulb_screwing grasp_type=precision_sphere \\
+        planner=thumb_grid rank=serial arm=puma560 n_jobs=2
+
+Keys are the arguments of :func:`taskgrasp.planning.plan` plus ``out`` (folder of the renders,
+default ``outputs/plan/<object>_<hand>_<time>``), ``render`` (top grasps rendered, default 3)
+and ``save`` (publish a ``grasps`` dataset version, default true). A task may be given by a
+unique part of its name (``pour`` -> ``mug_lift_pour``).
+"""
+
+from __future__ import annotations
+
+import inspect
+from datetime import datetime
+from pathlib import Path
+
+__all__ = ["add_plan_parser", "cmd_plan"]
+
+_EXTRA = {"out": None, "render": 3, "save": True}
+
+
+def _parse(pairs: list[str]) -> dict:
+    from omegaconf import OmegaConf
+
+    from .plan import plan
+
+    allowed = set(inspect.signature(plan).parameters) - {"store", "obj", "grid"} | set(_EXTRA)
+    out = {}
+    for pair in pairs:
+        if "=" not in pair:
+            raise ValueError(f"plan: expected key=value, found {pair!r} (e.g. object=mug)")
+        key = pair.split("=", 1)[0]
+        if key not in allowed:
+            raise ValueError(f"plan: unknown key {key!r}; keys: {', '.join(sorted(allowed))}")
+        out.update(OmegaConf.to_container(OmegaConf.from_dotlist([pair])))
+    if "object" not in out:
+        raise ValueError("plan: give the object, e.g. `taskgrasp plan object=mug task=pour`")
+    return out
+
+
+def _resolve_task(store, task: str) -> str:
+    """A task name from its exact name or a unique part of it (names from the twc dataset)."""
+    from .inputs import _table
+
+    table, manifest = _table(store, "twc")
+    names = sorted(set(table["task"].to_pylist()))
+    if task in names:
+        return task
+    hits = [n for n in names if task in n]
+    if len(hits) == 1:
+        return hits[0]
+    raise ValueError(
+        f"plan: task {task!r} {'is ambiguous' if hits else 'is unknown'}; tasks in "
+        f"{manifest.ref}: {', '.join(names)}"
+    )
+
+
+def cmd_plan(args) -> int:
+    from tabulate import tabulate
+
+    from taskgrasp import paths
+    from taskgrasp.data.store import DatasetStore
+    from taskgrasp.models.hands import HANDS
+    from taskgrasp.models.objects import get_object
+    from taskgrasp.sim.render import plot_grasp, write_grasp_html
+
+    from .dataset import save_grasps
+    from .plan import plan
+
+    kw = _parse(args.pairs)
+    extra = {k: kw.pop(k, v) for k, v in _EXTRA.items()}
+    store = DatasetStore(args.root)
+    if kw.get("task"):
+        kw["task"] = _resolve_task(store, str(kw["task"]))
+    kw.setdefault("progress", True)
+    result = plan(store=store, **kw)
+    table = result.table()
+    print(
+        f"{result.object} / {result.hand} / task {result.task or '-'} / type "
+        f"{result.grasp_type or 'any'} / {result.planner}, ranked by {result.rank}: "
+        f"{result.n_evaluations} evaluations in {result.seconds:.1f} s "
+        f"({result.n_evaluations / max(result.seconds, 1e-9):.0f}/s); "
+        f"best found after {result.evaluations_to_best} (SIMULATED grasps)"
+    )
+    if table.empty:
+        print("no force-closure grasp found; rejections:", dict(result.rejections()))
+        return 1
+    print(tabulate(table, headers="keys", floatfmt=".3f", showindex=False))
+    stamp = datetime.now().strftime("%Y-%m-%d_%H-%M-%S")
+    out = Path(extra["out"] or paths.project_root() / "outputs" / "plan"
+               / f"{result.object}_{kw.get('hand', 'barrett')}_{stamp}")  # fmt: skip
+    out.mkdir(parents=True, exist_ok=True)
+    hand, obj = HANDS[kw.get("hand", "barrett")](), get_object(result.object)
+    for g in result.grasps[: int(extra["render"])]:
+        title = f"#{g.rank} eps {g.epsilon:.3f} Q {g.coverage:.2f}"
+        fig = plot_grasp(g, hand, obj, title=title, note="simulated grasp (taskgrasp plan)")
+        fig.savefig(out / f"grasp_{g.rank}.png", dpi=110)
+        write_grasp_html(g, hand, obj, out / f"grasp_{g.rank}.html")
+    print(f"renders: {out} (PNG + interactive HTML)")
+    if extra["save"]:
+        manifest = save_grasps(store, result)
+        print(f"saved {manifest.ref} ({manifest.num_rows} grasps)")
+    return 0
+
+
+def add_plan_parser(commands) -> None:
+    """Register ``plan`` on the ``taskgrasp`` command's sub-parsers."""
+    p = commands.add_parser(
+        "plan",
+        help="plan grasps: taskgrasp plan object=mug task=pour hand=barrett [planner=...]",
+        description=__doc__.split("\n\n", 1)[1],
+    )
+    p.add_argument("pairs", nargs="*", metavar="key=value")
+    p.set_defaults(func=cmd_plan)
