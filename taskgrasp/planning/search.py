@@ -6,9 +6,10 @@ with one :class:`~taskgrasp.planning.evaluate.Evaluator` call.
 - :func:`grid_search` (dissertation 6.3): every grid point of every label. Sphere types run two
   stages: (pitch, flexion) at a nominal spread, then the spread for the ``spread_top`` best
   (pitch, flexion) of stage 1: O(n^2) + O(n) instead of O(n^3).
-- :func:`coarse_to_fine`: the same grid at ``coarse`` x the step first, then the full-resolution
-  neighbourhood (+- coarse step) of the ``refine_top`` best coarse cells over all labels; sphere
-  types then search the spread of the best cells as the grid does. Its goal is the grid's best
+- :func:`coarse_to_fine`: the same grid at ``coarse`` x the step first, then rounds of the
+  full-resolution neighbourhood (+- one coarse step) of the ``refine_top`` best candidates so
+  far, over all labels, until the best set stops changing; sphere types then search the spread
+  of the best cells as the grid does. Its goal is the grid's best
   grasps at a fraction of the evaluations (measured by ``benchmark_planner``).
 
 Candidates are ordered by the ranking key of :func:`score_key` (coverage first when a task is
@@ -222,11 +223,13 @@ def coarse_to_fine(
     search_spread: bool = False,
     coarse: int = 3,
     refine_top: int = 8,
+    max_rounds: int = 6,
     spread_top: int = 5,
     progress: Callable[[int], None] | None = None,
 ) -> list[Evaluation]:
-    """Coarse grid (``coarse`` x the step) over all labels, then the fine grid around the
-    ``refine_top`` best coarse cells (same parameters as :func:`grid_search`)."""
+    """Coarse grid (``coarse`` x the step) over all labels, then rounds of the fine grid within
+    +- ``coarse`` steps of the ``refine_top`` best candidates so far, until the best set stops
+    changing (at most ``max_rounds``); other parameters as :func:`grid_search`."""
     pad = thumb_pad(evaluator.hand)
     ids = list(range(len(labels)) if label_ids is None else label_ids)
     spread0 = grid.stage1_spread if search_spread else 0.0
@@ -241,20 +244,27 @@ def coarse_to_fine(
     ]
     out = _evaluate(evaluator, pad, labels, cands, progress, coarse * grid.step / 2)
     seen = {(c.label, c.sign, c.pitch, c.flexion) for c in cands}
-    best = sorted((e for e in out if e.scored), key=score_key, reverse=True)[:refine_top]
-    fine = []
-    for e in best:
-        m = e.meta
-        near_p = pitches[np.abs(pitches - m["pitch"]) <= coarse * grid.step * (1 - 1e-9)]
-        step_f = grid.flexion_step or grid.step
-        near_f = flexions[np.abs(flexions - m["flexion"]) <= coarse * step_f * (1 - 1e-9)]
-        for p in near_p:
-            for f in near_f:
-                key = (m["label"], m["sign"], float(p), float(f))
-                if key not in seen:
-                    seen.add(key)
-                    fine.append(ThumbCandidate(*key, spread0))
-    out += _evaluate(evaluator, pad, labels, fine, progress, grid.step / 2)
+    step_f = grid.flexion_step or grid.step
+    top_keys = None
+    for _ in range(max_rounds):  # refine around the current best until they stop changing
+        best = sorted((e for e in out if e.scored), key=score_key, reverse=True)[:refine_top]
+        keys = [(e.meta["label"], e.meta["sign"], e.meta["pitch"], e.meta["flexion"]) for e in best]
+        if keys == top_keys:
+            break
+        top_keys = keys
+        fine = []
+        for label, sign, pitch, flexion in keys:
+            near_p = pitches[np.abs(pitches - pitch) <= coarse * grid.step * (1 - 1e-9)]
+            near_f = flexions[np.abs(flexions - flexion) <= coarse * step_f * (1 - 1e-9)]
+            for p in near_p:
+                for f in near_f:
+                    key = (label, sign, float(p), float(f))
+                    if key not in seen:
+                        seen.add(key)
+                        fine.append(ThumbCandidate(*key, spread0))
+        if not fine:
+            break
+        out += _evaluate(evaluator, pad, labels, fine, progress, grid.step / 2)
     if search_spread:
         out += spread_stage(evaluator, labels, out, grid, spread_top, progress)
     return out
