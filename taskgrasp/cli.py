@@ -259,6 +259,74 @@ def cmd_import_glove(args) -> int:
     return 0
 
 
+def _floats(text: str | None, n: int, what: str) -> tuple[float, ...] | None:
+    """``"1,2,3"`` -> n floats (or None); a wrong count is a UsageError naming ``what``."""
+    if text is None:
+        return None
+    try:
+        values = tuple(float(v) for v in text.replace(",", " ").split())
+    except ValueError:
+        raise UsageError(f"{what} must be {n} numbers separated by commas; got {text!r}") from None
+    if len(values) != n:
+        raise UsageError(f"{what} must be {n} numbers; got {len(values)} in {text!r}")
+    return values
+
+
+def cmd_import_ft(args) -> int:
+    from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
+
+    csv = Path(args.csv)
+    if not csv.is_file():
+        raise UsageError(f"{csv} is not a file; give the F/T sensor CSV to import")
+    store = _store(args)
+    if args.version in {str(v) for v in store.versions(args.name)}:
+        raise DatasetExistsError(
+            f"{args.name}@{args.version} already exists; versions are immutable: import into a "
+            "new --version"
+        )
+    T = _floats(args.transform, 16, "--transform (row-major 4x4 T_tool_sensor, metres)")
+    try:
+        options = FtCsvOptions(
+            time_column=args.time_column,
+            wrench_columns=_column_list(args.wrench_columns) or FtCsvOptions.wrench_columns,
+            time_scale_s=args.time_scale_s,
+            force_scale_n=args.force_scale_n,
+            torque_scale_nm=args.torque_scale_nm,
+            T_tool_sensor=[T[4 * i : 4 * i + 4] for i in range(4)]
+            if T
+            else FtCsvOptions.T_tool_sensor,
+            measures=args.measures,
+            mass_kg=args.mass_kg,
+            orientation_columns=_column_list(args.orientation_columns),
+            orientation=_floats(args.orientation, 4, "--orientation (quaternion x,y,z,w)"),
+            gravity=_floats(args.gravity, 3, "--gravity"),
+            rate_hz=None if args.keep_rate else args.rate_hz,
+            drop_nan=args.drop_nan,
+            task=args.task,
+            tool=args.tool,
+            demonstrator=args.demonstrator,
+            trial=args.trial,
+            task_column=args.task_column,
+            demonstrator_column=args.demonstrator_column,
+            trial_column=args.trial_column,
+            delimiter=args.delimiter,
+        )
+        card = Path(args.card).read_text(encoding="utf-8") if args.card else None
+        manifest, result = write_ft_dataset(
+            store, args.name, args.version, csv, options, source=args.source,
+            licence=args.licence, card=card, code_commit=paths.code_commit(),
+        )  # fmt: skip
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    if result.dropped_lines:
+        print(f"dropped {len(result.dropped_lines)} rows with missing values", file=sys.stderr)
+    print(
+        f"imported {csv.name} ({result.trials} trials, source {args.source}) as {manifest.ref}: "
+        f"{manifest.num_rows} rows, digest {manifest.digest[:12]}"
+    )
+    return 0
+
+
 # -- experiments ---------------------------------------------------------------------------
 
 
@@ -368,6 +436,47 @@ def build_parser() -> argparse.ArgumentParser:
     glove.add_argument("--licence", help="licence of the recordings")
     glove.add_argument("--card", help="Markdown dataset card to store with the version")
     glove.set_defaults(func=cmd_import_glove)
+
+    ft = ds.add_parser("import-ft", help="import a force/torque sensor CSV as a twc version")
+    ft.add_argument("csv")
+    ft.add_argument("--name", required=True, help="dataset name of the new version")
+    ft.add_argument("--version", default="1.0.0")
+    ft.add_argument("--task", default="recorded_task", help="task of the rows")
+    ft.add_argument("--tool", default="unknown", help="tool (object library name)")
+    ft.add_argument("--demonstrator", default="d00")
+    ft.add_argument("--trial", type=int, default=0)
+    ft.add_argument("--task-column")
+    ft.add_argument("--demonstrator-column")
+    ft.add_argument("--trial-column")
+    ft.add_argument("--time-column", default="time")
+    ft.add_argument("--wrench-columns", help="6 comma-separated names: fx,fy,fz,tx,ty,tz")
+    ft.add_argument("--time-scale-s", type=float, default=1.0, help="s per time unit")
+    ft.add_argument("--force-scale-n", type=float, default=1.0, help="N per unit (mN: 0.001)")
+    ft.add_argument("--torque-scale-nm", type=float, default=1.0, help="N m per unit (N mm: 0.001)")
+    ft.add_argument("--transform", help="T_tool_sensor: 16 numbers, row-major, metres")
+    ft.add_argument(
+        "--measures",
+        choices=["hand", "contact"],
+        default="hand",
+        help="the sensor reads the hand's wrench on the tool, or the environment's",
+    )
+    ft.add_argument("--mass-kg", type=float, help="tool mass: enables gravity compensation")
+    ft.add_argument("--orientation-columns", help="quaternion x,y,z,w columns of R_world_tool")
+    ft.add_argument("--orientation", help="constant R_world_tool quaternion x,y,z,w")
+    ft.add_argument("--gravity", default="0,0,-9.81", help="world gravity, m/s^2")
+    ft.add_argument("--rate-hz", type=float, default=100.0, help="rate to resample to")
+    ft.add_argument("--keep-rate", action="store_true", help="keep the recorded time stamps")
+    ft.add_argument("--drop-nan", action="store_true", help="drop rows with missing values")
+    ft.add_argument("--delimiter", default=",")
+    ft.add_argument("--source", choices=["recorded", "imported", "synthetic"], default="recorded",
+                    help="provenance: synthetic for a synthesised recording")  # fmt: skip
+    ft.add_argument("--licence", help="licence of the recording")
+    ft.add_argument("--card", help="Markdown dataset card to store with the version")
+    ft.set_defaults(func=cmd_import_ft)
+
+    from taskgrasp.planning.cli import add_plan_parser
+
+    add_plan_parser(commands)
 
     run = commands.add_parser("run", help="run experiments/<EXPERIMENT>.py with Hydra overrides")
     run.add_argument("experiment")
