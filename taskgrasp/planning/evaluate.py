@@ -86,6 +86,8 @@ class Evaluation:
     epsilon, volume, coverage : float
         L1 epsilon (negative = not force closure), GWS volume, ``Q(G, k0)`` (NaN without a task
         or when rejected).
+    k_min : float
+        Smallest k (N) with ``Q(G, k) = 1`` (eq. 4.7; inf if none), NaN without a task.
     force_closure : bool
     palm_contact : bool
     index : int
@@ -102,6 +104,7 @@ class Evaluation:
     epsilon: float = float("nan")
     volume: float = float("nan")
     coverage: float = float("nan")
+    k_min: float = float("nan")
     force_closure: bool = False
     palm_contact: bool = False
     index: int = -1
@@ -199,5 +202,7 @@ class Evaluator:
         out.volume = float(gws.volume)
         out.force_closure = bool(gws.force_closure)
         if self.task is not None:
-            out.coverage = float(coverage_curve(gws, self.task.wrenches)(self.task.k0))
+            curve = coverage_curve(gws, self.task.wrenches)
+            out.coverage = float(curve(self.task.k0))
+            out.k_min = float(curve.k_min)
         return out

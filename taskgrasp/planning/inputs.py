@@ -77,10 +77,19 @@ def load_labels(store, object_name: str, ref: str | None = None) -> ThumbLabels:
 
 
 def load_task(
-    store, task: str, obj, *, f_max: float, n: int = 500, seed: int = 0, ref: str | None = None
+    store,
+    task: str,
+    obj,
+    *,
+    f_max: float,
+    n: int = 500,
+    seed: int = 0,
+    ref: str | None = None,
+    tool: str | None = None,
 ) -> TaskWrenches:
     """The task wrench cluster of ``task`` (twc dataset), down-sampled to ``n`` (seeded),
-    torques divided by the object's characteristic length."""
+    torques divided by the object's characteristic length. ``tool`` (default ``obj.name``) is
+    the library name the task must have been demonstrated with."""
     import pyarrow.compute as pc
 
     from taskgrasp.tasks.sampling import downsample
@@ -91,11 +100,12 @@ def load_task(
     if task not in tasks:
         raise PlanningInputError(f"task {task!r} is not in {manifest.ref}; tasks: {', '.join(tasks)}")
     rows = table.filter(pc.equal(table["task"], task))
-    tool = rows["tool"][0].as_py()
-    if tool != obj.name:
+    used = rows["tool"][0].as_py()
+    if used != (tool or obj.name):
         raise PlanningInputError(
-            f"task {task!r} was demonstrated with {tool!r}, not {obj.name!r}; its wrenches are "
-            f"in {tool!r}'s frame. Plan on object={tool} (or demonstrate the task with your object)."
+            f"task {task!r} was demonstrated with {used!r}, not {tool or obj.name!r}; its "
+            f"wrenches are in {used!r}'s frame. Plan on object={used} (or demonstrate the task "
+            "with your object)."
         )
     w = downsample(twc_arrays(rows), n, np.random.default_rng(seed))
     return TaskWrenches.from_twc(

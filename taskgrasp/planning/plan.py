@@ -209,6 +209,9 @@ def plan(
     f_max: float | None = None,
     n_jobs: int = 1,
     store=None,
+    twc_ref: str | None = None,
+    tms_ref: str | None = None,
+    labels_ref: str | None = None,
     obj=None,
     progress: bool = False,
 ) -> PlanResult:
@@ -256,6 +259,9 @@ def plan(
         Processes of the ``thumb_grid`` stage 1 (labels split in chunks of 4).
     store : DatasetStore, optional
         Default: the project's datasets folder.
+    twc_ref, tms_ref, labels_ref : str, optional
+        ``name@version`` of the twc, tms and thumb_placements datasets (default: the recipes
+        in ``conf/dataset/``).
     obj : ObjectModel, optional
         Use this model instead of the library's (e.g. a scaled object); ``object`` names it.
     progress : bool
@@ -284,7 +290,12 @@ def plan(
     robot_type = resolve_type(model, grasp_type)
     if f_max is None:
         f_max = float((model.extra or {}).get("f_max", np.inf))
-    wrenches = load_task(store, task, obj, f_max=f_max, n=twc_samples, seed=seed) if task else None
+    wrenches = (
+        load_task(store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref,
+                  tool=object)  # fmt: skip
+        if task
+        else None
+    )
     ev = Evaluator(model, obj, None if planner == "graspit_sa" else robot_type, wrenches)
     if grid is None:
         grid = SearchGrid() if hand == "barrett" else SearchGrid(flexion=(0.0, 2.0),
@@ -304,7 +315,7 @@ def plan(
 
         evals = anneal(ev, budget=budget, seed=seed, progress=tick)
     else:
-        labels = load_labels(store, object) if obj.name == object else load_labels(store, obj.name)
+        labels = load_labels(store, object, labels_ref)  # a scaled `obj` keeps its labels
         ids = list(range(len(labels)))
         if max_labels is not None and max_labels < len(ids):
             ids = [int(i) for i in np.linspace(0, len(ids) - 1, max_labels).round()]
@@ -330,7 +341,8 @@ def plan(
         by_cov = sorted(range(len(good)), key=lambda i: score_key(good[i]), reverse=True)
         top = by_cov[:effort_top]
         good_top = [good[i] for i in top]
-        q_e = _effort(good_top, load_task_motion(store, task), load_arm(arm))
+        motion = load_task_motion(store, task, twc_ref=twc_ref, tms_ref=tms_ref)
+        q_e = _effort(good_top, motion, load_arm(arm))
         good, effort = good_top, q_e
     order = rank_grasps(good, rank, effort=effort, weight=weight, threshold=threshold) if good else []
     grasps = [
@@ -344,6 +356,7 @@ def plan(
                   rank=rank, top_n=top_n, seed=seed, max_labels=max_labels,
                   both_directions=both_directions, budget=budget, arm=arm,
                   effort_top=effort_top, weight=weight, threshold=threshold,
-                  twc_samples=twc_samples, f_max=f_max, grid=grid.__dict__)  # fmt: skip
+                  twc_samples=twc_samples, f_max=f_max, grid=grid.__dict__,
+                  twc_ref=twc_ref, tms_ref=tms_ref, labels_ref=labels_ref)  # fmt: skip
     return PlanResult(object, model.name, task, robot_type, planner, rank, grasps, evals,
                       time.perf_counter() - t0, wrenches, config)  # fmt: skip

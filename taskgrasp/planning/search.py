@@ -120,11 +120,13 @@ def snap_palm(hand, obj, pad, labels, c: ThumbCandidate, half_width: float, *,
 
 
 def score_key(e: Evaluation) -> tuple:
-    """Sort key, larger = better: scored, then coverage (if any), then epsilon."""
+    """Sort key, larger = better: scored, then coverage (if any), then the smaller k_min
+    (the grasp covers the whole task with less force), then epsilon."""
     if not e.scored:
-        return (0, -np.inf, -np.inf)
+        return (0, -np.inf, -np.inf, -np.inf)
     cov = e.coverage if np.isfinite(e.coverage) else -np.inf
-    return (1, cov, e.epsilon)
+    k_min = -e.k_min if np.isfinite(e.k_min) else -np.inf
+    return (1, cov, k_min, e.epsilon)
 
 
 def _evaluate(evaluator: Evaluator, pad, labels, cands: Iterable[ThumbCandidate], progress,

@@ -26,14 +26,17 @@ def sphere_plan(store):
 
 
 def _ev(eps, cov):
-    return Evaluation(np.eye(4), np.zeros(2), np.zeros(2), Contacts.empty(), None, eps,
-                      1.0, cov, True)  # fmt: skip
+    return Evaluation(np.eye(4), np.zeros(2), np.zeros(2), Contacts.empty(), None, epsilon=eps,
+                      volume=1.0, coverage=cov, force_closure=True)  # fmt: skip
 
 
 def test_rankings_order_as_documented():
     g = [_ev(0.3, 0.5), _ev(0.1, 0.9), _ev(0.2, 0.9), _ev(0.4, np.nan)]
     assert rank(g[:3], "epsilon") == [0, 2, 1]
     assert rank(g[:3], "coverage") == [2, 1, 0]  # coverage, then epsilon breaks the tie
+    g[1].k_min, g[2].k_min = 4.0, 6.0  # equal coverage: the smaller k_min (eq. 4.7) wins
+    assert rank(g[:3], "coverage") == [1, 2, 0]
+    g[1].k_min = g[2].k_min = np.nan
     effort = np.array([5.0, 9.0, np.nan])
     # serial (threshold 0.8): grasps 1 and 2 pass, only 1 is reachable -> 1 first
     assert rank(g[:3], "serial", effort=effort, threshold=0.8)[0] == 1
