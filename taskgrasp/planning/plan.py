@@ -193,7 +193,7 @@ def plan(
     task: str | None = None,
     grasp_type: str | None = "power",
     *,
-    planner: str = "thumb_grid",
+    planner: str = "thumb_refine",
     rank: str | None = None,
     top_n: int = 5,
     seed: int = 0,
@@ -229,7 +229,8 @@ def plan(
         Robot type (``power``, ``power_sphere``, ``precision``, ``precision_sphere``,
         ``lateral_pinch``) or a human type mapped by Table 3; None = unconstrained.
     planner : str
-        One of :data:`PLANNERS`.
+        One of :data:`PLANNERS` (default ``thumb_refine``: the exhaustive ``thumb_grid`` is
+        725 candidates per label and thumb direction).
     rank : str, optional
         ``epsilon``, ``coverage``, ``weighted`` or ``serial``; default coverage with a task,
         else epsilon.

@@ -24,9 +24,17 @@ dissertation's "centre of the thumb fingertip" mapping (``u_h -> u_r`` by a tran
 normal (out of the finger's inner side, perpendicular to the flexion axis, toward the other
 fingertips) and its origin on the pad surface at the end of the capsule's cylinder. At
 pitch 0 the thumb lies along ``d`` in the tangent plane with its pad on the surface; at
-pitch -90 degrees it points straight into the surface (tip-on). Positive pitches would push
-the rest of the thumb into a flat surface, so the default range is [-60, 0] degrees; 13 pitches
-x 19 flexions at 5 degrees = 247 candidates per label, the "around 250" of dissertation 6.3.2.
+pitch -90 degrees it points straight into the surface (tip-on); positive pitches lift the
+thumb's tip off the tangent plane and are possible on convex surfaces (a flat one rejects them
+as an initial collision).
+
+Grid: the default window is pitch -90..30 and flexion 0..140 degrees (the Barrett's proximal
+range) at 5 degrees, 25 x 29 = 725 candidates per label and thumb direction. Power grasps of
+thin handles need it: on the hammer (30 mm handle) the palm reaches the handle only at about
+120 degrees of thumb flexion with pitch -80..-70 or +20..+30. The dissertation's "around 250
+candidates per label at 5 degrees" (6.3.2) fits a narrower window, pitch -60..0 x flexion
+0..90 = 13 x 19 = 247 (:meth:`SearchGrid.dissertation`, used by ``benchmark_planner`` for its
+scale example).
 """
 
 from __future__ import annotations
@@ -190,14 +198,14 @@ def wrist_from_thumb(hand, pad: ThumbPad, q, T_object_pad) -> np.ndarray:
 class SearchGrid:
     """The (pitch, flexion, spread) grid of the thumb-constrained search (radians).
 
-    Defaults: pitch -60..0 and flexion 0..90 degrees at 5 degrees (247 per label), spread
+    Defaults: pitch -90..30 and flexion 0..140 degrees at 5 degrees (725 per label), spread
     0..90 degrees at 5 degrees for sphere types (second stage), fixed at 0 otherwise. For the
     Shadow hand flexion and spread are eigengrasp amplitudes (see :func:`thumb_posture`); its
     config gives their ranges.
     """
 
-    pitch: tuple[float, float] = (np.deg2rad(-60.0), 0.0)
-    flexion: tuple[float, float] = (0.0, np.deg2rad(90.0))
+    pitch: tuple[float, float] = (np.deg2rad(-90.0), np.deg2rad(30.0))
+    flexion: tuple[float, float] = (0.0, np.deg2rad(140.0))
     spread: tuple[float, float] = (0.0, np.deg2rad(90.0))
     step: float = np.deg2rad(5.0)
     flexion_step: float | None = None
@@ -230,6 +238,11 @@ class SearchGrid:
 
     def spreads(self) -> np.ndarray:
         return self._axis(*self.spread, self.spread_step or self.step)
+
+    @classmethod
+    def dissertation(cls, **kwargs) -> SearchGrid:
+        """The window of the dissertation's ~250 candidates per label (see the module doc)."""
+        return cls(pitch=(np.deg2rad(-60.0), 0.0), flexion=(0.0, np.deg2rad(90.0)), **kwargs)
 
     @property
     def per_label(self) -> int:

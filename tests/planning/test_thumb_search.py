@@ -94,11 +94,13 @@ def test_search_space_has_three_dimensions(barrett, cylinder_labels):
     assert sw[1] > 1e-3 * sw[0] and sw[2] < 1e-8 * sw[0]  # the spread does not move the wrist
 
 
-def test_grid_size_is_the_dissertations_250_per_label():
+def test_grid_sizes():
     g = SearchGrid()
-    assert len(g.pitches()) == 13 and len(g.flexions()) == 19
-    assert g.per_label == 247  # "around 250 candidate grasps" per label (6.3.2)
-    assert 162 * g.per_label == 40_014  # the tote tool's labels: the ~40,250 of the text
+    assert len(g.pitches()) == 25 and len(g.flexions()) == 29  # -90..30, 0..140 at 5 degrees
+    np.testing.assert_allclose(g.pitches()[[0, -1]], [-90 * DEG, 30 * DEG], atol=1e-12)
+    d = SearchGrid.dissertation()
+    assert d.per_label == 13 * 19 == 247  # "around 250 candidate grasps" per label (6.3.2)
+    assert 162 * d.per_label == 40_014  # the tote tool's labels: the ~40,250 of the text
 
 
 def test_bad_inputs_are_named():
@@ -158,7 +160,7 @@ def test_grid_finds_force_closure_grasps_of_the_requested_type(barrett, object_n
 def test_coarse_to_fine_spends_fewer_evaluations_and_finds_a_grid_best(barrett, cylinder_labels):
     obj, labels = cylinder_labels
     ids = range(0, len(labels), len(labels) // 7)
-    grid = SearchGrid()
+    grid = SearchGrid.dissertation()
     full = grid_search(Evaluator(barrett, obj, "precision"), labels, grid, label_ids=ids)
     fast = coarse_to_fine(Evaluator(barrett, obj, "precision"), labels, grid, label_ids=ids)
     best_full = max(full, key=score_key)
