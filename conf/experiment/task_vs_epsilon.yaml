@@ -27,7 +27,7 @@ planner:
 # A task missing from the twc dataset is skipped with a logged note.
 run_tasks: null          # which of them to run (null = all), e.g. [mug_lift_pour,hammer_strike]
 tasks:
-  pencil_writing: {object: pencil, grasp_types: [precision, null]}
+  pencil_writing: {object: pencil, grasp_types: [precision_sphere, precision, null]}  # tripod
   screwdriver_screwing: {object: screwdriver, grasp_types: [power, precision]}
   hammer_strike: {object: hammer, grasp_types: [power, precision]}
   mouse_sliding: {object: computer_mouse, grasp_types: [precision, power]}
