@@ -45,9 +45,11 @@ def _recorded_ref(store: DatasetStore, cfg) -> dict:
     else:
         options = FtCsvOptions(task=cfg.recorded.task or cfg.task,
                                **OmegaConf.to_container(rec["import"], resolve=True))  # fmt: skip
+        card = csv.parent / "README.md"  # the recording's description becomes the dataset card
         manifest, _ = write_ft_dataset(
             store, rec.name, str(rec.version), csv, options, source=rec.source,
             code_commit=paths.code_commit(),
+            card=card.read_text(encoding="utf-8") if card.is_file() else None,
         )  # fmt: skip
         print(f"imported {csv.name} as {manifest.ref} (source {manifest.provenance.source})")
     return {"name": rec.name, "version": str(rec.version)}
