@@ -2,7 +2,7 @@
 # robustness primitives (see datasets/object_set/README.md).
 # Build: taskgrasp datasets build object_set
 name: object_set
-version: 1.0.0
+version: 1.1.0
 kind: object_set
 builder: object_library
 source: synthetic

@@ -2,7 +2,7 @@
 # Fig. 40; see datasets/thumb_placements/README.md). Synthetic: not participants' labels.
 # Build: taskgrasp datasets build thumb_placements
 name: thumb_placements
-version: 1.0.0
+version: 1.1.0
 kind: thumb_placements
 builder: thumb_labels
 source: synthetic

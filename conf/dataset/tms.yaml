@@ -1,7 +1,7 @@
 # Task motion sequences (SIMULATED): pybullet demonstrations of every task in conf/task/.
 # Build: taskgrasp datasets build tms   (same seed as twc.yaml = the same trials)
 name: tms
-version: 1.0.0
+version: 1.1.0  # 1.1.0: 10 tasks (+ knife_cutting, knife_spreading, plate_to_shelf); same schema
 kind: tms
 builder: simulated_tms
 source: simulated
@@ -9,7 +9,7 @@ licence: MIT
 seed: 5
 card: datasets/tms/README.md  # relative to the project root
 params:
-  tasks: null  # null = every config in conf/task/ (7 tasks)
+  tasks: null  # null = every config in conf/task/ (10 tasks)
   demonstrators: null  # null = each task's own
   trials: null
   dt: 0.001  # physics step, s (records at 100 Hz)

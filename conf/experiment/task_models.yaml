@@ -10,7 +10,7 @@ experiment:
   name: task_models
 dataset:
   name: twc
-  version: 1.0.0
+  version: 1.1.0
 sampling:
   n: 2000      # random down-sampling per task (the dissertation's approach), seeded
   seed: 0

@@ -36,6 +36,7 @@ tasks:
   mug_lift_pour: {object: mug, grasp_types: [power, precision]}
   knife_cutting: {object: kitchen_knife, grasp_types: [precision, power]}
   knife_spreading: {object: kitchen_knife, grasp_types: [precision, power]}
+  plate_to_shelf: {object: plate, grasp_types: [power, precision]}
 figures:
   max_points: 500        # task wrenches drawn per force-space panel
 # Force + motion selection (dissertation 5.2, Fig. 28)

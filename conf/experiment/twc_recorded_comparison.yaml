@@ -17,7 +17,7 @@ experiment:
 task: screwdriver_screwing
 simulated:
   name: twc
-  version: 1.0.0
+  version: 1.1.0
 recorded:
   dataset: null  # {name, version} of an imported twc version; wins over csv
   csv: data/synthesised_ft_recording/SYNTHESISED_screwdriver_ft.csv  # relative to the project

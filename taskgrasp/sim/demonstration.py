@@ -4,7 +4,9 @@ A demonstrator drives a rigid tool (an :class:`~taskgrasp.models.objects.ObjectM
 real mass and principal inertia) along a reference trajectory with a **compliant 6-D
 controller**: a spring-damper wrench toward the reference pose applied at the COM (the hand's
 wrench), plus gravity compensation, the reference acceleration feed-forward and an optional
-feed-forward force (the demonstrator's "pressure"), clipped to a maximum hand force/torque.
+feed-forward force or wrench (the demonstrator's "pressure"; a wrench when the demonstrator
+presses at a point away from the COM, as a finger on a knife's spine), clipped to a maximum
+hand force/torque.
 The tool meets an environment (:mod:`taskgrasp.sim.environments`); contact forces arise from
 Bullet's contact solver.
 
@@ -33,6 +35,7 @@ record's last substep are kept for inspection and tests.
 
 from __future__ import annotations
 
+import math
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -127,13 +130,25 @@ def _quat_to_R(q) -> np.ndarray:
 
 def _rotvec(R: np.ndarray) -> np.ndarray:
     """Rotation vector of a rotation matrix (angle < pi)."""
-    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
-    angle = np.arccos(c)
+    # scalar math: this runs twice per physics step, where numpy's call overhead dominates
+    c = min(1.0, max(-1.0, (R[0, 0] + R[1, 1] + R[2, 2] - 1.0) / 2.0))
+    angle = math.acos(c)
     v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    s = np.sin(angle)
+    s = math.sin(angle)
     if s < 1e-9:
         return 0.5 * v
     return v * (angle / (2 * s))
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` of (3,) or (k, 3) arrays (np.cross's axis handling costs ~30 us per call)."""
+    if a.ndim == 1 and b.ndim == 1:
+        x0, x1, x2 = a.tolist()
+        y0, y1, y2 = b.tolist()
+        return np.array([x1 * y2 - x2 * y1, x2 * y0 - x0 * y2, x0 * y1 - x1 * y0])
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def _reference_rates(T_ref: np.ndarray, dt: float):
@@ -210,8 +225,10 @@ def demonstrate(
         Key of :data:`taskgrasp.sim.environments.ENVIRONMENTS`.
     env_params : dict, optional
         Keyword arguments of the environment builder.
-    force_ff : (M, 3) array, optional
-        Feed-forward hand force (world, N): the demonstrator's pressure.
+    force_ff : (M, 3) or (M, 6) array, optional
+        Feed-forward hand force (world, N): the demonstrator's pressure; with six columns, a
+        feed-forward hand wrench ``[f, tau]`` (world, N and N m, torque about the COM), e.g.
+        a pressure applied at a point ``r`` away from the COM is ``[f, r x f]``.
     dt : float
         Physics step, s. ``1 / (record_hz * dt)`` must be an integer.
     record_hz : float
@@ -234,7 +251,14 @@ def demonstrate(
     if sub < 1 or abs(sub * record_hz * dt - 1.0) > 1e-9:
         raise ValueError(f"record_hz={record_hz} and dt={dt}: expected 1/(record_hz dt) integer")
     M = len(T_ref)
-    ff = np.zeros((M, 3)) if force_ff is None else np.asarray(force_ff, float)
+    ff = np.zeros((M, 6)) if force_ff is None else np.asarray(force_ff, float)
+    if ff.ndim != 2 or ff.shape[0] != M or ff.shape[1] not in (3, 6):
+        raise ValueError(
+            f"force_ff: expected (M, 3) forces or (M, 6) wrenches with M = {M} reference poses, "
+            f"found {ff.shape}"
+        )
+    if ff.shape[1] == 3:
+        ff = np.column_stack([ff, np.zeros((M, 3))])
     n_settle = round(settle / dt)
     if n_settle:
         T_ref = np.concatenate([np.repeat(T_ref[:1], n_settle, 0), T_ref])
@@ -281,14 +305,15 @@ def demonstrate(
         for k in range(len(T_ref)):
             Rr, pr = T_ref[k, :3, :3], T_ref[k, :3, 3]
             # the hand: spring-damper toward the reference + feed-forwards, clipped
-            F = K * (pr - p) + D * (v_ref[k] - v) + m * a_ref[k] - m * GRAVITY + ff[k]
+            F = K * (pr - p) + D * (v_ref[k] - v) + m * a_ref[k] - m * GRAVITY + ff[k, :3]
             nF = np.linalg.norm(F)
             if nF > gains.max_force:
                 F *= gains.max_force / nF
             e_b = _rotvec(R.T @ Rr)
             wb = R.T @ w
             tau_b = Kr * e_b + Dr * (R.T @ w_ref[k] - wb)
-            tau_b += np.cross(wb, Ib * wb)  # cancel the gyroscopic term of the reference motion
+            tau_b += _cross(wb, Ib * wb)  # cancel the gyroscopic term of the reference motion
+            tau_b += R.T @ ff[k, 3:]
             nT = np.linalg.norm(tau_b)
             if nT > gains.max_torque:
                 tau_b *= gains.max_torque / nT
@@ -333,14 +358,14 @@ def demonstrate(
                 Fw = Fn + sgn * Ft
                 fs = list(Fw)
                 fc_w += Fw.sum(0)
-                tc_w += np.cross(P, Fw).sum(0)
+                tc_w += _cross(P, Fw).sum(0)
             acc_c += np.concatenate([R_prev.T @ fc_w, R_prev.T @ tc_w])
             # non-contact: gravity in the tool frame + d'Alembert terms
             a_w = (v - v_prev) / dt
             wb_prev = R_prev.T @ w_prev
             al_b = R_prev.T @ (w - w_prev) / dt
             acc_n += np.concatenate(
-                [R_prev.T @ (m * GRAVITY - m * a_w), -(Ib * al_b + np.cross(wb_prev, Ib * wb_prev))]
+                [R_prev.T @ (m * GRAVITY - m * a_w), -(Ib * al_b + _cross(wb_prev, Ib * wb_prev))]
             )
             acc_h += np.concatenate([R_prev.T @ F, tau_b])
             if (k + 1 - n_settle) % sub == 0 and k + 1 > n_settle and rec < n_rec:

@@ -7,6 +7,19 @@ Every environment is built in a pybullet client with its **task frame at the wor
 - ``power_strip``: a table plus a strip body on it: a plate 0.02 m thick with one rectangular
   slot (clearance ``slot_clearance`` around the adapter's two prongs) ending on a floor
   ``slot_depth`` below the strip's top face; the slot's mouth centre is the task origin.
+- ``cutting_board``: a wooden board ``size`` (x, y, thickness) lying on a table; the board's top
+  face is the plane z = 0, centred on the origin. Cutting is modelled as the knife's edge pressed
+  onto the board and drawn along it: pybullet's contact gives the normal force (the demonstrator's
+  pressure) and a Coulomb friction force opposing the draw, ``|f_t| <= friction f_n``; the food's
+  resistance to being sliced is **lumped into that effective coefficient** (``friction``: blade
+  on board through the food, larger than steel on bare wood). Why: the task wrench needs the
+  direction and size of the force on the blade, and in a drawing (slicing) cut the tangential
+  resistance grows with the edge load; a fracture model of the food would change only the ratio
+  ``f_t / f_n``, which the coefficient sets. For butter spreading the same board with a low
+  coefficient stands for a buttered slice (butter acts as a lubricating film).
+- ``shelf``: a table plus a shelf board (``board`` = x, y, thickness) whose top face is at
+  ``height`` above the table, its centre at ``x`` along world x (free-standing: the shelf's
+  supports are out of the tool's way and not modelled).
 - ``socket``: a lamp socket as a **virtual thread**: no collision geometry; while the bulb's
   screw base is inside the socket (axial depth > 0) the socket applies a helical constraint
   force (a stiff spring-damper on the helix error ``z + pitch * theta / (2 pi)``, with the
@@ -102,6 +115,36 @@ def _power_strip(
     )  # fmt: skip
 
 
+def _cutting_board(pb, cid, friction=0.6, size=(0.30, 0.20, 0.015), **_) -> Environment:
+    sx, sy, t = (float(v) for v in size)
+    table = _box(pb, cid, (0.5, 0.5, 0.02), (0, 0, -t - 0.02), 0.5)
+    board = _box(pb, cid, (sx / 2, sy / 2, t / 2), (0, 0, -t / 2), friction)
+    return Environment(
+        "cutting_board", [table, board], friction, None, {"friction": friction, "size": [sx, sy, t]}
+    )
+
+
+def _shelf(
+    pb, cid, friction=0.5, height=0.30, x=0.45, board=(0.30, 0.60, 0.018), **_
+) -> Environment:
+    bx, by, t = (float(v) for v in board)
+    height, x = float(height), float(x)
+    if x - bx / 2 < 0.0 or height < 0.05:
+        raise ValueError(
+            f"shelf: expected the board in front of the origin (x - board[0] / 2 >= 0) and "
+            f"height >= 0.05 m; found x={x}, board={list(board)}, height={height}"
+        )
+    table = _box(pb, cid, (0.5, 0.5, 0.02), (0, 0, -0.02), friction)
+    shelf = _box(pb, cid, (bx / 2, by / 2, t / 2), (x, 0, height - t / 2), friction)
+    return Environment(
+        "shelf",
+        [table, shelf],
+        friction,
+        None,
+        {"friction": friction, "height": height, "x": x, "board": [bx, by, t]},
+    )
+
+
 def _socket(
     pb,
     cid,
@@ -146,7 +189,9 @@ def _socket(
         # radial centring (the socket's wall) on the base tip, about the COM
         f_rad = -stiffness * np.array([tip[0], tip[1], 0.0]) - damping * np.array([v[0], v[1], 0])
         f += f_rad
-        tau += np.cross(tip - p, f_rad)
+        r = (tip - p).tolist()  # r x f_rad (np.cross's overhead dominates per step)
+        tau += np.array([r[1] * f_rad[2] - r[2] * f_rad[1], r[2] * f_rad[0] - r[0] * f_rad[2],
+                         r[0] * f_rad[1] - r[1] * f_rad[0]])  # fmt: skip
         # floor: the base seats at ``depth``
         if d > depth:
             f_floor = 20 * stiffness * (d - depth) - 2 * damping * v[2]
@@ -173,6 +218,8 @@ ENVIRONMENTS: dict[str, Callable[..., Environment]] = {
     "table": _table,
     "power_strip": _power_strip,
     "socket": _socket,
+    "cutting_board": _cutting_board,
+    "shelf": _shelf,
     "free_space": _free_space,
 }
 

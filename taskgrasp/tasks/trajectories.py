@@ -1,7 +1,9 @@
 """Reference trajectories of the simulated demonstrator (task frame = world, z up, surface z=0).
 
-A generator is ``gen(tool, params, draw, dt) -> (T_ref (M, 4, 4), force_ff (M, 3))``: reference
-tool poses per physics step and the demonstrator's feed-forward force (world, N). ``draw`` holds
+A generator is ``gen(tool, params, draw, dt) -> (T_ref (M, 4, 4), force_ff (M, 3) or (M, 6))``:
+reference tool poses per physics step and the demonstrator's feed-forward force (world, N), or
+feed-forward wrench ``[f, tau]`` (world, torque about the COM) when the demonstrator presses at a
+point away from the COM (the knife tasks). ``draw`` holds
 the trial's ``speed``, ``pressure``, ``angle`` and ``path`` (units per generator below).
 Segments use the minimum-jerk blend ``s(u) = 10 u^3 - 15 u^4 + 6 u^5``.
 """
@@ -231,6 +233,183 @@ def strike(tool, params, draw, dt):
     return _poses(np.broadcast_to(R, (len(z), 3, 3)), p), np.zeros((len(z), 3))
 
 
+def _lowest(tool, R: np.ndarray) -> np.ndarray:
+    """The tool-frame mesh vertex lowest in the world when the tool has orientation ``R``."""
+    v = np.asarray(tool.mesh.vertices)
+    return v[np.argmin(v @ R[2])].copy()
+
+
+def _axis_rot(axis: np.ndarray, a: float) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_rotvec(a * np.asarray(axis, float) / np.linalg.norm(axis)).as_matrix()
+
+
+def _seg(n: int) -> np.ndarray:
+    """Min-jerk blend over ``n`` steps, ending at 1."""
+    return _mj(np.arange(1, n + 1) / n)
+
+
+def draw_cut(tool, params, draw, dt):
+    """Cutting strokes: the knife's edge pressed onto the board and drawn back along the blade.
+
+    The blade stands vertical, its edge (tool ``-y``) down and its tip (tool ``+x``) towards
+    world +x, pitched tip-down by ``angle``; per stroke the demonstrator lowers the edge onto
+    the board, draws it towards the handle (world -x) over ``path`` while pressing, lifts it and
+    returns it in the air (a one-directional cutting motion, dissertation section 4.3).
+
+    ``path``: stroke length (m); ``speed``: mean draw speed (m/s); ``pressure``: downward hand
+    force while drawing (N, on top of holding the tool's weight); ``angle``: pitch of the blade
+    from the horizontal, tip down (rad). ``params``: ``strokes``, ``lift`` (edge height between
+    strokes, m), ``lower`` (s to lower or lift), ``return_speed`` (m/s), ``sink`` (m).
+    """
+    L, speed, a = float(draw["path"]), float(draw["speed"]), float(draw["angle"])
+    strokes, lift = int(params.get("strokes", 3)), float(params.get("lift", 0.02))
+    t_low, v_ret = float(params.get("lower", 0.2)), float(params.get("return_speed", 0.3))
+    sink = float(params.get("sink", 0.0002))
+    x_t = np.array([np.cos(a), 0.0, -np.sin(a)])
+    y_t = np.array([np.sin(a), 0.0, np.cos(a)])  # edge normal (-y) points down
+    R = np.column_stack([x_t, y_t, np.cross(x_t, y_t)])
+    r_c = _lowest(tool, R)
+    n_l, n_d, n_b = (max(2, round(x / dt)) for x in (t_low, L / speed, L / v_ret))
+    n_r = round(0.2 / dt)
+    x0, x1 = L / 2, -L / 2
+    xs, zs, press = [np.full(n_r, x0)], [np.full(n_r, lift)], [np.zeros(n_r)]
+    for _ in range(strokes):
+        s_l, s_d, s_b = _seg(n_l), _seg(n_d), _seg(n_b)
+        xs += [np.full(n_l, x0), x0 + (x1 - x0) * s_d, np.full(n_l, x1), x1 + (x0 - x1) * s_b]
+        zs += [lift - (lift + sink) * s_l, np.full(n_d, -sink), -sink + (lift + sink) * s_l,
+               np.full(n_b, lift)]  # fmt: skip
+        press += [s_l, np.ones(n_d), 1 - s_l, np.zeros(n_b)]
+    xs.append(np.full(n_r, x0))
+    zs.append(np.full(n_r, lift))
+    press.append(np.zeros(n_r))
+    c = np.column_stack([np.concatenate(xs), np.zeros(sum(map(len, xs))), np.concatenate(zs)])
+    f = np.zeros_like(c)
+    f[:, 2] = -float(draw["pressure"]) * np.concatenate(press)
+    # the index finger presses on the spine above the edge's contact: force at that point
+    return _poses(R, c - R @ r_c), np.column_stack([f, np.cross(R @ r_c, f)])
+
+
+def spreading(tool, params, draw, dt):
+    """Butter-spreading strokes: the blade flat on the surface, swept sideways, flipped between
+    strokes so that both faces spread (dissertation section 4.3, Fig. 20c-d).
+
+    The blade's long axis (tool +x) points along world +x, pitched tip-down by
+    ``params['pitch']`` so the handle clears the surface. Stroke k sweeps the blade edge-first
+    across its width (world -y for even k with face tool -z down, +y for odd k with face +z
+    down) over ``path`` while pressing; between strokes the demonstrator lifts the knife, turns
+    it over about its long axis and lowers it again.
+
+    ``path``: stroke length (m); ``speed``: mean sweep speed (m/s); ``pressure``: downward hand
+    force while spreading (N); ``angle``: tilt of the blade about its long axis raising its
+    leading side (rad). ``params``: ``strokes``, ``pitch`` (rad), ``lift`` (m), ``lower`` (s),
+    ``flip_time`` (s), ``sink`` (m).
+    """
+    from scipy.spatial.transform import Rotation, Slerp
+
+    L, speed, phi = float(draw["path"]), float(draw["speed"]), float(draw["angle"])
+    strokes, beta = int(params.get("strokes", 4)), float(params.get("pitch", 0.15))
+    lift, t_low = float(params.get("lift", 0.03)), float(params.get("lower", 0.15))
+    t_flip, sink = float(params.get("flip_time", 0.5)), float(params.get("sink", 0.0002))
+    x_t = np.array([np.cos(beta), 0.0, -np.sin(beta)])
+    up = np.array([np.sin(beta), 0.0, np.cos(beta)])
+    Rs, starts, ends = [], [], []
+    for k in range(strokes):
+        z_t = up if k % 2 == 0 else -up  # face -z down on even strokes, +z on odd
+        y_t = np.cross(z_t, x_t)  # the edge (-y) leads: -y_t points along the motion
+        R = _axis_rot(x_t, -phi if k % 2 == 0 else phi) @ np.column_stack([x_t, y_t, z_t])
+        Rs.append(R)
+        sgn = 1.0 if k % 2 == 0 else -1.0  # even strokes run from +L/2 to -L/2 along world y
+        starts.append(np.array([0.0, sgn * L / 2, 0.0]))
+        ends.append(np.array([0.0, -sgn * L / 2, 0.0]))
+    n_l, n_s, n_f = (max(2, round(x / dt)) for x in (t_low, L / speed, t_flip))
+    n_r = round(0.2 / dt)
+    lz = np.array([0.0, 0.0, lift + sink])
+    dz = np.array([0.0, 0.0, -sink])
+    rots, pos, press, lever = [], [], [], []
+
+    def add(R, p, pr):
+        rots.append(np.broadcast_to(R, (len(p), 3, 3)))
+        pos.append(p)
+        press.append(pr)
+        lever.append(np.broadcast_to(R @ r_c, (len(p), 3)))
+
+    for k, R in enumerate(Rs):
+        r_c = _lowest(tool, R)
+        top0, top1 = starts[k] + dz + lz - R @ r_c, ends[k] + dz + lz - R @ r_c
+        bot0, bot1 = starts[k] + dz - R @ r_c, ends[k] + dz - R @ r_c
+        s_l, s_s = _seg(n_l)[:, None], _seg(n_s)[:, None]
+        if k == 0:
+            add(R, np.repeat(top0[None], n_r, 0), np.zeros(n_r))
+        add(R, top0 + (bot0 - top0) * s_l, s_l[:, 0])
+        add(R, bot0 + (bot1 - bot0) * s_s, np.ones(n_s))
+        add(R, bot1 + (top1 - bot1) * s_l, 1 - s_l[:, 0])
+        if k + 1 < len(Rs):  # turn the blade over in the air
+            R2 = Rs[k + 1]
+            top2 = starts[k + 1] + dz + lz - R2 @ _lowest(tool, R2)
+            s_f = _seg(n_f)
+            slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([R, R2])))
+            rots.append(slerp(s_f).as_matrix())
+            pos.append(top1 + (top2 - top1) * s_f[:, None])
+            press.append(np.zeros(n_f))
+            lever.append(np.zeros((n_f, 3)))
+        else:
+            add(R, np.repeat(top1[None], n_r, 0), np.zeros(n_r))
+    p = np.concatenate(pos)
+    T = np.zeros((len(p), 4, 4))
+    T[:, :3, :3], T[:, :3, 3], T[:, 3, 3] = np.concatenate(rots), p, 1.0
+    f = np.zeros((len(p), 3))
+    f[:, 2] = -float(draw["pressure"]) * np.concatenate(press)
+    # the fingers press on the blade above its contact: force at that point
+    return T, np.column_stack([f, np.cross(np.concatenate(lever), f)])
+
+
+def pick_place(tool, params, draw, dt):
+    """Lift an upright tool (design z up, a plate) off the table, carry it over and put it
+    down on a shelf whose top is ``params['shelf_height']`` (m) above the table, centred at
+    ``params['shelf_x']`` (m) along world x.
+
+    ``path``: clearance of the tool's bottom above the shelf top while carrying (m);
+    ``speed``: mean speed of the lift and the carry (m/s); ``angle``: tilt about world x while
+    lifted (rad: the demonstrator does not hold it level; levelled again over the shelf);
+    ``pressure``: downward hand force while resting on the table or the shelf (N).
+    ``params``: ``rest`` (s at each end), ``hold`` (s held still at the top), ``lower`` (s, the
+    least time to set down), ``sink`` (m).
+
+    Load transfer: the controller always compensates the tool's weight, so the feed-forward
+    force adds ``-m g`` while the tool rests released: the table carries the weight at the
+    start and the hand takes it over during the first rest (grasp), and hands it to the shelf
+    during the last rest (release), after which the tool rests released for ``rest`` s.
+    """
+    H, X = float(params["shelf_height"]), float(params["shelf_x"])
+    R_up = np.asarray(tool.T_design_object)[:3, :3]
+    v = np.asarray(tool.mesh.vertices) @ R_up.T
+    z0 = -v[:, 2].min() - float(params.get("sink", 0.0002))
+    c, speed, tilt = float(draw["path"]), float(draw["speed"]), float(draw["angle"])
+    rest, hold = float(params.get("rest", 0.3)), float(params.get("hold", 0.3))
+    n_r, n_h = (max(2, round(x / dt)) for x in (rest, hold))
+    n_u, n_c = (max(2, round(x / speed / dt)) for x in (H + c, X))
+    n_d = max(round(float(params.get("lower", 0.4)) / dt), round(c / speed / dt))
+    up, cr, dn = _seg(n_u), _seg(n_c), _seg(n_d)
+    top = z0 + H + c
+    x = np.concatenate([np.zeros(n_r + n_u + n_h), X * cr, np.full(n_d + 2 * n_r, X)])
+    z = np.concatenate([np.full(n_r, z0), z0 + (top - z0) * up, np.full(n_h + n_c, top),
+                        top - c * dn, np.full(2 * n_r, z0 + H)])  # fmt: skip
+    a = tilt * np.concatenate([np.zeros(n_r), up, np.ones(n_h), 1 - cr, np.zeros(n_d + 2 * n_r)])
+    c_, s_ = np.cos(a), np.sin(a)
+    Rx = np.zeros((len(a), 3, 3))
+    Rx[:, 0, 0] = 1.0
+    Rx[:, 1, 1], Rx[:, 1, 2], Rx[:, 2, 1], Rx[:, 2, 2] = c_, -s_, s_, c_
+    p = np.column_stack([x, np.zeros_like(x), z])
+    ff = np.zeros((len(z), 3))
+    resting = np.concatenate([np.ones(n_r), np.zeros(n_u + n_h + n_c + n_d), np.ones(2 * n_r)])
+    g = _seg(n_r)
+    released = np.concatenate([1 - g, np.zeros(n_u + n_h + n_c + n_d), g, np.ones(n_r)])
+    ff[:, 2] = -float(draw["pressure"]) * resting - float(tool.mass) * 9.81 * released
+    return _poses(Rx @ R_up, p), ff
+
+
 def hold(tool, params, draw, dt):
     """Hold the tool still at ``params['position']`` (m) with rotation vector ``params['rotvec']``
     for ``params['duration']`` s (free-space checks)."""
@@ -250,5 +429,8 @@ TRAJECTORIES: dict[str, Callable] = {
     "screwing": screwing,
     "lift_pour": lift_pour,
     "strike": strike,
+    "draw_cut": draw_cut,
+    "spreading": spreading,
+    "pick_place": pick_place,
     "hold": hold,
 }

@@ -16,27 +16,87 @@ __all__ = ["plot_qq", "plot_wrench_clusters"]
 
 
 def plot_wrench_clusters(
-    clusters: Mapping[str, np.ndarray], *, source_label: str = "simulated", max_points: int = 2000
+    clusters: Mapping[str, np.ndarray],
+    *,
+    source_label: str = "simulated",
+    max_points: int = 2000,
+    pairs_per_row: int = 2,
+    reference_k: Mapping[str, float] | None = None,
 ) -> Figure:
-    """One row per task: the TWC projected to force space (Fx, Fy, Fz) and torque space.
+    """Per task, the TWC projected to force space (Fx, Fy, Fz) and torque space (Tx, Ty, Tz):
+    one pair of 3-D scatters per task, like the dissertation's Figs. 10 and 19-21.
 
-    ``clusters``: task -> (n, 6) wrenches (tool frame, N and N m). At most ``max_points``
-    evenly spaced rows are drawn per task.
+    Parameters
+    ----------
+    clusters : mapping task -> (n, 6) array
+        Wrenches ``[fx, fy, fz, tx, ty, tz]`` (tool frame, torque about the COM, N and N m).
+    source_label : str
+        Data source (``simulated``, ``recorded`` ...), printed in upper case on every panel.
+    max_points : int
+        At most this many evenly spaced rows are drawn per task.
+    pairs_per_row : int
+        Task panel pairs side by side per figure row.
+    reference_k : mapping task -> float, optional
+        Published largest task force (the dissertation's k, N), shown beside ours.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Points coloured by their force (torque) magnitude; the origin is marked with ``+``
+        and each force panel's title gives the cluster's largest force ``k`` and its mean.
     """
-    fig = Figure(figsize=(9, 3.8 * len(clusters)), layout="constrained")
-    for i, (task, w) in enumerate(clusters.items()):
-        w = np.asarray(w)[:: max(1, len(w) // max_points)]
+    if not clusters:
+        raise ValueError("plot_wrench_clusters: expected at least one task; got an empty mapping")
+    if pairs_per_row < 1:
+        raise ValueError(f"plot_wrench_clusters: pairs_per_row must be >= 1; got {pairs_per_row}")
+    label = source_label.upper()
+    data = {}
+    for task, w in clusters.items():
+        w = np.asarray(w, float)
+        if w.ndim != 2 or w.shape[1] != 6 or len(w) == 0:
+            raise ValueError(
+                f"plot_wrench_clusters: task {task!r}: expected an (n, 6) wrench array with "
+                f"n >= 1, got shape {w.shape}"
+            )
+        data[task] = w
+    n = len(data)
+    ncols = min(pairs_per_row, n)
+    nrows = -(-n // ncols)
+    fig = Figure(figsize=(8.4 * ncols, 4.2 * nrows), layout="constrained")
+    for i, (task, w) in enumerate(data.items()):
+        row, col = divmod(i, ncols)
+        shown = w[:: max(1, -(-len(w) // max_points))]
+        fmag = np.linalg.norm(w[:, :3], axis=1)
+        tmag = np.linalg.norm(w[:, 3:], axis=1)
         for j, (sl, lab, unit) in enumerate(((slice(0, 3), "F", "N"), (slice(3, 6), "T", "N m"))):
-            ax = fig.add_subplot(len(clusters), 2, 2 * i + j + 1, projection="3d")
-            x = w[:, sl]
-            ax.scatter(x[:, 0], x[:, 1], x[:, 2], s=2, alpha=0.4,
-                       c=np.arange(len(x)), cmap="viridis")  # fmt: skip
-            ax.scatter([0], [0], [0], marker="+", s=60, c="k")
-            ax.set_xlabel(f"{lab}x ({unit})")
-            ax.set_ylabel(f"{lab}y ({unit})")
-            ax.set_zlabel(f"{lab}z ({unit})")
-            ax.set_title(f"{task}: {'force' if j == 0 else 'torque'} ({source_label})", fontsize=9)
-    fig.suptitle(f"Task wrench clusters, tool frame, torque about the COM ({source_label} data)")
+            ax = fig.add_subplot(nrows, 2 * ncols, row * 2 * ncols + 2 * col + j + 1,
+                                 projection="3d")  # fmt: skip
+            x = shown[:, sl]
+            ax.scatter(x[:, 0], x[:, 1], x[:, 2], s=2, alpha=0.5, c=np.linalg.norm(x, axis=1),
+                       cmap="viridis", rasterized=True)  # fmt: skip
+            ax.scatter([0], [0], [0], marker="+", s=80, c="r", depthshade=False)
+            # a cube around the cluster and the origin: equal scales on the three axes
+            lo = np.minimum(x.min(0), 0.0)
+            hi = np.maximum(x.max(0), 0.0)
+            mid, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-6) * 1.05
+            for setter, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid, strict=True):
+                setter(m - half, m + half)
+            ax.set_box_aspect((1, 1, 1))
+            for setter, c in zip((ax.set_xlabel, ax.set_ylabel, ax.set_zlabel), "xyz",
+                                 strict=True):  # fmt: skip
+                setter(f"{lab}{c} ({unit})", fontsize=7, labelpad=-2)
+            ax.tick_params(labelsize=6, pad=0)
+            if j == 0:
+                title = f"{task}: force, k = {fmag.max():.2f} N (mean {fmag.mean():.2f} N)"
+                if reference_k and task in reference_k:
+                    title += f"\ndissertation k = {float(reference_k[task]):.2f} N"
+            else:
+                title = f"{task}: torque, max {tmag.max():.3f} N m"
+            ax.set_title(f"{title}\n[{label}, {len(w)} wrenches]", fontsize=8)
+    fig.suptitle(
+        f"Task wrench clusters ({label} data): tool frame, torque about the COM; "
+        "points coloured by magnitude, + = origin"
+    )
     return fig
 
 

@@ -30,7 +30,7 @@ OCRTOC_FILES = sorted(OCRTOC.glob("*.obj")) if OCRTOC.is_dir() else []
 
 
 def test_library_has_table4_tools_and_primitives():
-    assert len(TABLE4) == 19 and len(TASK_TOOLS) == 4 and len(PRIMITIVES) == 5
+    assert len(TABLE4) == 19 and len(TASK_TOOLS) == 5 and len(PRIMITIVES) == 5
     assert set(OBJECTS) == set(TABLE4) | set(TASK_TOOLS) | set(PRIMITIVES)
 
 

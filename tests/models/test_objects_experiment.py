@@ -18,7 +18,7 @@ def test_object_library_experiment_logs_tables_and_figures(experiment):
             store,
             DatasetRecipe(
                 name=name,
-                version="1.0.0",
+                version="1.1.0",
                 kind=name,
                 builder=builder,
                 source="synthetic",

@@ -16,7 +16,7 @@ def test_task_models_logs_the_distribution_study(experiment):
     params = {"tasks": ["mouse_sliding", "bulb_screwing"], "demonstrators": 1, "trials": 1}
     table = twc_dataset(params, np.random.default_rng(0))
     prov = Provenance("simulated_twc", "simulated", config=params, seed=0)
-    experiment.store.write("twc", "1.0.0", table, kind="twc", provenance=prov)
+    experiment.store.write("twc", "1.1.0", table, kind="twc", provenance=prov)
     proc = experiment("task_models", "sampling.n=300")
     assert "bulb_screwing" in proc.stdout and "simulated" in proc.stdout
     (run,) = mlflow.search_runs(experiment_names=["task_models"], output_format="list")

@@ -31,7 +31,7 @@ def test_twc_recorded_comparison_default_is_labelled_synthetic(experiment):
     params = {"tasks": ["screwdriver_screwing"], "demonstrators": 1, "trials": 1}
     table = twc_dataset(params, np.random.default_rng(0))
     prov = Provenance("simulated_twc", "simulated", config=params, seed=0)
-    experiment.store.write("twc", "1.0.0", table, kind="twc", provenance=prov)
+    experiment.store.write("twc", "1.1.0", table, kind="twc", provenance=prov)
 
     proc = experiment("twc_recorded_comparison", "sampling.n=500")
     assert "twc_ft_synthesised@1.0.0 (synthetic)" in proc.stdout

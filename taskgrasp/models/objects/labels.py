@@ -76,6 +76,8 @@ LABEL_SPECS: dict[str, tuple[RegionSpec, ...]] = {
     "power_adapter": (RegionSpec("case", (_X, _Y, _Z), 50),),
     # Fig. 40: 161 labels on the tote tool's handle; top of the bar -> y, sides -> z
     "tote_tool": (RegionSpec("handle", (_Y, _Z), 161),),
+    # the thumb on the rim's top face, pointing along the rim (radially or tangentially)
+    "plate": (RegionSpec("rim", (_X, _Y), 50),),
     "sphere": (RegionSpec("all", (_X, _Y, _Z), 60),),
     "box": (RegionSpec("all", (_X, _Y, _Z), 60),),
     "cylinder": (RegionSpec("all", (_Z, _X, _Y), 60),),

@@ -57,6 +57,7 @@ DENSITIES: dict[str, tuple[float, str]] = {
     "computer_mouse": (800.0, "effective: plastic shell + electronics (assumed)"),
     "power_adapter": (1500.0, "effective: plastic case + transformer (assumed)"),
     "tote_tool": (905.0, "polypropylene (assumed)"),
+    "plate": (2300.0, "ceramic/porcelain (assumed); a 26 cm dinner plate weighs ~0.5 kg"),
     "sphere": (1000.0, "test density (robustness primitives)"),
     "box": (1000.0, "test density (robustness primitives)"),
     "cylinder": (1000.0, "test density (robustness primitives)"),
@@ -90,7 +91,7 @@ TABLE4_NUMBERS: dict[str, tuple[int, ...]] = {
     name: ((4, 15) if name == "bucket" else (k + 1 if k < 14 else k + 2,))
     for k, name in enumerate(TABLE4)
 }
-TASK_TOOLS: tuple[str, ...] = ("pencil", "computer_mouse", "power_adapter", "tote_tool")
+TASK_TOOLS: tuple[str, ...] = ("pencil", "computer_mouse", "power_adapter", "tote_tool", "plate")
 PRIMITIVES: tuple[str, ...] = ("sphere", "box", "cylinder", "torus", "cone")
 
 Box = tuple[tuple[float, float, float], tuple[float, float, float]]
@@ -541,6 +542,20 @@ def _tote_tool() -> Built:
     )
 
 
+def _plate() -> Built:
+    # underside (foot disc r 0.06 m, then the well rising to the rim) and the top surface,
+    # 4-4.5 mm ceramic wall; 12 wedges per wall segment keep the convex parts few (pybullet)
+    outer = [(0, 0), (0.060, 0), (0.105, 0.010), (0.130, 0.015)]
+    inner = [(0, 0.004), (0.0585, 0.004), (0.1035, 0.0143), (0.130, 0.019)]
+    mesh, parts = _revolved_shell(outer, inner, part_sections=12)
+    return Built(
+        mesh,
+        parts,
+        "dinner plate: dia 0.26 m, height 0.019 m, flat foot dia 0.12 m, wall 4 mm",
+        {"rim": ((-0.131, -0.131, 0.012), (0.131, 0.131, 0.020))},
+    )
+
+
 # ---------------------------------------------------------------- robustness primitives
 def _sphere() -> Built:
     m = trimesh.creation.icosphere(subdivisions=4, radius=0.04)
@@ -600,6 +615,7 @@ BUILDERS: dict[str, Callable[[], Built]] = {
     "computer_mouse": _computer_mouse,
     "power_adapter": _power_adapter,
     "tote_tool": _tote_tool,
+    "plate": _plate,
     "sphere": _sphere,
     "box": _box_primitive,
     "cylinder": _cylinder_primitive,
