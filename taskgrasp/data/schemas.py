@@ -106,12 +106,12 @@ SCHEMAS["thumb_placements"] = THUMB_PLACEMENTS
 
 #: The columns that identify a 100 Hz record of a demonstration (TWC and TMS share them).
 _DEMONSTRATION_KEYS = [
-        pa.field("task", pa.string(), nullable=False),
-        pa.field("tool", pa.string(), nullable=False),
-        pa.field("demonstrator", pa.string(), nullable=False),
-        pa.field("trial", pa.int16(), nullable=False),
-        pa.field("step", pa.int32(), nullable=False),
-        pa.field("time_s", pa.float64(), nullable=False),
+    pa.field("task", pa.string(), nullable=False),
+    pa.field("tool", pa.string(), nullable=False),
+    pa.field("demonstrator", pa.string(), nullable=False),
+    pa.field("trial", pa.int16(), nullable=False),
+    pa.field("step", pa.int32(), nullable=False),
+    pa.field("time_s", pa.float64(), nullable=False),
 ]
 
 #: Task wrench clusters (issue #5, eq. 3.5): one row per 100 Hz record of a simulated (or

@@ -154,8 +154,8 @@ class Evaluator:
         self.hand, self.obj, self.task = hand, obj, task
         self.grasp_type = grasp_type
         self.mu, self.m = mu, m
-        self.self_collision = hand.name == "shadow_hand" if self_collision is None else bool(
-            self_collision
+        self.self_collision = (
+            hand.name == "shadow_hand" if self_collision is None else bool(self_collision)
         )
         self.n_evaluations = 0
 

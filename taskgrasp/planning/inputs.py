@@ -98,7 +98,9 @@ def load_task(
     table, manifest = _table(store, "twc", ref)
     tasks = sorted(set(table["task"].to_pylist()))
     if task not in tasks:
-        raise PlanningInputError(f"task {task!r} is not in {manifest.ref}; tasks: {', '.join(tasks)}")
+        raise PlanningInputError(
+            f"task {task!r} is not in {manifest.ref}; tasks: {', '.join(tasks)}"
+        )
     rows = table.filter(pc.equal(table["task"], task))
     used = rows["tool"][0].as_py()
     if used != (tool or obj.name):

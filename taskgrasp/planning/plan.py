@@ -292,8 +292,9 @@ def plan(
     if f_max is None:
         f_max = float((model.extra or {}).get("f_max", np.inf))
     wrenches = (
-        load_task(store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref,
-                  tool=object)  # fmt: skip
+        load_task(
+            store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref, tool=object
+        )  # fmt: skip
         if task
         else None
     )
@@ -336,7 +337,9 @@ def plan(
         bar.close()
     good = [e for e in evals if e.scored and e.force_closure]
     if rank in ("weighted", "serial") and arm is None:
-        raise PlanningInputError(f"rank={rank} needs the motion effort: give arm=puma560 (or another)")
+        raise PlanningInputError(
+            f"rank={rank} needs the motion effort: give arm=puma560 (or another)"
+        )
     effort = np.full(len(good), np.nan)
     if arm is not None and task is not None and good:
         by_cov = sorted(range(len(good)), key=lambda i: score_key(good[i]), reverse=True)
@@ -345,7 +348,9 @@ def plan(
         motion = load_task_motion(store, task, twc_ref=twc_ref, tms_ref=tms_ref)
         q_e = _effort(good_top, motion, load_arm(arm))
         good, effort = good_top, q_e
-    order = rank_grasps(good, rank, effort=effort, weight=weight, threshold=threshold) if good else []
+    order = (
+        rank_grasps(good, rank, effort=effort, weight=weight, threshold=threshold) if good else []
+    )
     grasps = [
         PlannedGrasp(model.name, object, task, robot_type, r, good[i].T_object_wrist,
                      good[i].q_start, good[i].q, good[i].contacts, good[i].epsilon,

@@ -64,7 +64,9 @@ def rank(
     cov = np.array([g.coverage for g in grasps], float)
     k_min = -np.array([g.k_min for g in grasps], float)  # smaller k_min is better
     if by in ("coverage", "weighted", "serial") and not np.isfinite(cov).any():
-        raise PlanningInputError(f"rank={by} needs a task (coverage); give task=... or rank=epsilon")
+        raise PlanningInputError(
+            f"rank={by} needs a task (coverage); give task=... or rank=epsilon"
+        )
     if by == "epsilon":
         return _order(eps, cov)
     if by == "coverage":

@@ -217,8 +217,7 @@ class SearchGrid:
             lo, hi = getattr(self, name)
             if not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi):
                 raise PlanningInputError(
-                    f"search grid {name}: expected [low, high] with low <= high; found "
-                    f"[{lo}, {hi}]"
+                    f"search grid {name}: expected [low, high] with low <= high; found [{lo}, {hi}]"
                 )
         for name in ("step", "flexion_step", "spread_step"):
             v = getattr(self, name)

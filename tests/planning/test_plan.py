@@ -108,8 +108,9 @@ def test_plan_command_fails_in_one_line(store, capsys, pairs, message):
 
 
 def test_plan_command_prints_renders_and_saves(store, tmp_path, capsys):
-    code = main(["--root", str(store.root), "plan", "object=sphere", "grasp_type=precision",
-                 "planner=thumb_refine", "max_labels=2", f"out={tmp_path}", "render=1"])  # fmt: skip
+    args = ["object=sphere", "grasp_type=precision", "planner=thumb_refine", "max_labels=2",
+            f"out={tmp_path}", "render=1"]  # fmt: skip
+    code = main(["--root", str(store.root), "plan", *args])
     out = capsys.readouterr().out
     assert code == 0
     assert "ranked by epsilon" in out and "SIMULATED" in out
