@@ -1,0 +1,724 @@
+"""Dynamic execution of a planned grasp: close, lift, then the task (SIMULATED, pybullet).
+
+A planned grasp (wrist pose ``T_object_wrist``, pre-grasp ``q_start``, closed ``q``) is executed
+in pybullet **dynamics with gravity** in an :class:`Executor`'s own DIRECT client (the shared
+kinematic client of :func:`~taskgrasp.sim.client.get_client` is never touched).
+
+Bodies
+------
+- **Hand**: the URDF of :func:`~taskgrasp.models.hands.hand_urdf` (its link masses and
+  inertias), loaded with a *free* base held by a fixed constraint whose child frame is moved
+  every step: a stiff, force-limited position-controlled wrist (the arm). Its joints are driven
+  by ``POSITION_CONTROL`` motors whose torque limits match the hand (:func:`joint_torque_limits`).
+- **Object**: a dynamic body with its library mass and principal inertia (the object frame is
+  the principal frame, COM at the origin), collision shape = a compound of its convex parts.
+- **Support**: ``"table"`` (lift trials) puts a table top under the object at its upright design
+  pose (``T_design_object`` rotation, lowest point on the table); ``"none"`` is free space.
+
+Phases (times in :class:`ExecutionParams`)
+------------------------------------------
+1. *reach*: the object is placed at its nominal pose times a seeded error
+   (:class:`Perturbation`); the wrist goes to the planned pose with the pre-grasp posture. If
+   the hand then overlaps the object, the wrist backs off along its approach axis (a guarded
+   move, at most ``backoff``). Pre-grasps are tried in turn: the planned one, the open hand,
+   then pre-shapes part-way to the closed grasp (``preshapes``); when none clears both the
+   object and the table the trial is ``unreachable``.
+2. *close*: the object is held by a fixture (a fixed constraint, as a part held in a known
+   pose); the joint targets move from ``q_start`` to the planned ``q`` plus ``squeeze`` rad (m
+   for prismatic fingers) along the closing direction, so the motors end up pressing at their
+   torque limits.
+   The fixture is then released and the object settles into the grasp for ``settle_time``
+   with the wrist still (only a displacement beyond ``settle_tol`` fails here); its pose in the
+   wrist frame at the end is the **grasp reference**.
+3. *lift*: the wrist rises ``lift_height`` (min-jerk) and holds ``hold_time``.
+4. *task* (optional :class:`TaskDisturbance`): the wrist follows the recorded task motion (TMS)
+   while the recorded contact wrench (TWC) is applied at the object's COM, in their order and
+   timing (*replay*, free space). With ``TaskDisturbance.environment`` the task is *performed*
+   instead: the tool starts at its first recorded pose in the task's environment
+   (:mod:`~taskgrasp.sim.environments`: table, strip, socket thread), no lift, and the wrist
+   follows the TMS with a compliant force limit (``task_wrist_force``).
+
+Success and failure
+-------------------
+Slip = the object's pose in the wrist frame relative to the grasp reference: position change
+of the COM (m) and rotation angle (rad), traced from the lift start (time 0) to the end. A
+trial fails at the first step where the slip exceeds ``pos_tol`` (default 2 cm) or
+``angle_tol_deg`` (15 deg): ``drop`` if the object has no contact with the hand
+``drop_window`` s later, else ``slip``.
+``collision``: the wrist lags its reference by more than ``block_tol`` (the arm is blocked by a
+contact), or the hand presses an environment body with more than ``collision_force`` N during
+the task. ``unreachable``: see phase 1. Failures are labels, never scores.
+
+Gravity and the replayed TWC
+----------------------------
+The TWC ``wrench`` column (see :mod:`taskgrasp.sim.demonstration`) is ``w_c + w_n``: contacts
+plus gravity and d'Alembert inertial terms. Gravity is simulated here, so replaying ``wrench``
+would count it twice. With ``follow_motion=True`` (default) the wrist follows the TMS, so the
+inertial terms arise from the motion itself and only the **contact wrench** ``w_c`` is
+applied. With ``follow_motion=False`` (wrist held still) the applied wrench is ``w_c`` plus the
+inertial part of ``w_n`` (``w_n`` minus the recorded pose's gravity ``R^T m g``): gravity still
+comes only from the simulation.
+
+Joint torque limits (the hand's capability)
+-------------------------------------------
+Barrett BH8-280: fingertip force ``F_MAX = 20 N`` (dissertation) -> each joint's limit is
+``F_MAX x r``, with ``r`` the distance from the joint axis to its finger's tip frame at the
+zero posture (the DH skeleton with Phi3 = 42 deg; the longest lever of the open finger, so the
+tip can exert 20 N there and somewhat more when curled): 2.17 N m proximal, 1.02 N m distal,
+3.02 N m spread. Closing = joint targets moved to the planned ``q`` plus ``squeeze``, so a
+finger blocked by the object presses at that limit; each joint is its own motor (the
+TorqueSwitch is approximated: a stalled proximal joint does not stop the distal one).
+Other hands: the URDF ``effort`` of each joint (N m, or N for prismatic pads).
+
+pybullet is imported only inside :mod:`taskgrasp.sim` (DESIGN.md).
+
+Inputs and outputs (parameters, uncertainty, recorded tasks, results) live in
+:mod:`~taskgrasp.sim.execution_types` and are re-exported here.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .execution_types import (
+    EXECUTION_FAILURES,
+    GRAVITY,
+    ExecutionInputError,
+    ExecutionParams,
+    ExecutionResult,
+    Perturbation,
+    PerturbationDraw,
+    TaskDisturbance,
+    performed_task,
+    task_disturbance,
+)
+
+__all__ = [
+    "EXECUTION_FAILURES",
+    "GRAVITY",
+    "ExecutionInputError",
+    "ExecutionParams",
+    "ExecutionResult",
+    "Executor",
+    "Perturbation",
+    "PerturbationDraw",
+    "TaskDisturbance",
+    "closing_directions",
+    "execute_grasp",
+    "joint_torque_limits",
+    "performed_task",
+    "task_disturbance",
+]
+
+
+def _pb():
+    import pybullet
+
+    return pybullet
+
+
+# ---------------------------------------------------------------------------- hand limits
+def joint_torque_limits(hand) -> np.ndarray:
+    """(n_joints,) motor torque (N m) or force (N) limits of ``hand`` (module docstring)."""
+    f_max = hand.extra.get("f_max") if hand.extra else None
+    eff = np.array([j.effort for j in hand.movable_joints], float)
+    if f_max is None:
+        return eff
+    q0 = hand.zero()
+    poses = hand.fk(q0)
+    out = eff.copy()
+    by_child = {j.child: j for j in hand.joints}
+    for tip in hand.fingertip_frames:
+        p_tip = hand.frame_pose(q0, tip)[:3, 3]
+        cur = hand.frame_map[tip].link
+        while cur != hand.base_link:  # every revolute joint above the tip
+            j = by_child[cur]
+            if j.kind == "revolute":
+                T_j = poses[j.child]  # a link frame is its parent joint's frame
+                axis = T_j[:3, :3] @ np.asarray(j.axis, float)
+                r = p_tip - T_j[:3, 3]
+                lever = float(np.linalg.norm(r - (r @ axis) * axis))
+                out[hand.joint_index(j.name)] = float(f_max) * lever
+            cur = j.parent
+    return out
+
+
+def closing_directions(hand) -> np.ndarray:
+    """(n_joints,) +1 / -1 where a joint closes in the hand's closing rule
+    (:data:`~taskgrasp.sim.autograsp.CLOSERS`: the direction of its path from ``s = 0`` to
+    ``s = 1`` from the open hand), 0 for joints that do not close (spread, wrist)."""
+    from .autograsp import hand_chains
+
+    q0 = hand.upper.copy() if hand.name == "parallel_jaw" else hand.zero()
+    out = np.zeros(hand.n_joints)
+    for ch in hand_chains(hand):
+        d = np.asarray(ch.path(1.0, q0), float) - np.asarray(ch.path(0.0, q0), float)
+        out[list(ch.joints)] = np.sign(np.where(np.abs(d) > 1e-9, d, 0.0))
+    return out
+
+
+# ---------------------------------------------------------------------------- helpers
+def _quat_R(q) -> np.ndarray:
+    """Rotation matrix of a scalar-last unit quaternion (numpy; scipy's is slow per call)."""
+    x, y, z, w = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def _R_quat(R) -> list:
+    """Scalar-last quaternion of a rotation matrix (Shepperd's method)."""
+    t = R[0, 0] + R[1, 1] + R[2, 2]
+    if t > 0:
+        s = 2.0 * np.sqrt(t + 1.0)
+        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, s / 4]
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+        q = [0.0, 0.0, 0.0, (R[k, j] - R[j, k]) / s]
+        q[i], q[j], q[k] = s / 4, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
+    n = np.sqrt(sum(v * v for v in q))
+    return [float(v / n) for v in q]
+
+
+def _T(pos, quat) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = _quat_R(quat)
+    T[:3, 3] = pos
+    return T
+
+
+def _pq(T):
+    return [float(T[0, 3]), float(T[1, 3]), float(T[2, 3])], _R_quat(T[:3, :3])
+
+
+def _inv(T) -> np.ndarray:
+    out = np.eye(4)
+    out[:3, :3] = T[:3, :3].T
+    out[:3, 3] = -T[:3, :3].T @ T[:3, 3]
+    return out
+
+
+def _angle(R) -> float:
+    return float(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)))
+
+
+def _mj(u):
+    u = np.clip(u, 0.0, 1.0)
+    return u**3 * (10 - 15 * u + 6 * u**2)
+
+
+def _grasp_fields(grasp):
+    """``(T_object_wrist, q_start, q)`` of a PlannedGrasp / GraspResult / mapping."""
+    get = grasp.get if isinstance(grasp, dict) else lambda k: getattr(grasp, k, None)
+    T, q0, q = get("T_object_wrist"), get("q_start"), get("q")
+    if T is None or q is None:
+        raise ExecutionInputError(
+            "execute: expected a grasp with T_object_wrist (4, 4), q_start and q (n_joints,) "
+            f"(a PlannedGrasp or GraspResult); found {type(grasp).__name__}."
+        )
+    T = np.asarray(T, float)
+    if T.shape != (4, 4) or not np.isfinite(T).all():
+        raise ExecutionInputError(f"execute: T_object_wrist must be a finite (4, 4); {T.shape}.")
+    return T, q0, np.asarray(q, float)
+
+
+# ---------------------------------------------------------------------------- executor
+class Executor:
+    """A pybullet DIRECT dynamics client that executes grasps of one hand (reused per trial).
+
+    Parameters
+    ----------
+    hand : HandModel
+    params : ExecutionParams
+    render : (width, height) or None
+        Size of the frames :meth:`execute` can capture (``frames=``), TinyRenderer.
+    """
+
+    def __init__(self, hand, params: ExecutionParams | None = None, render=None):
+        pb = _pb()
+        self.hand = hand
+        self.params = params or ExecutionParams()
+        self.render = render
+        self.cid = pb.connect(pb.DIRECT)
+        self.pid = os.getpid()
+        self._tmp = tempfile.TemporaryDirectory(prefix="taskgrasp-exec-")
+        self.cache = Path(self._tmp.name)
+        from taskgrasp.models.hands import hand_urdf
+
+        text = hand_urdf(hand, visual=render is not None)
+        digest = hashlib.sha1(text.encode()).hexdigest()[:12]
+        self.urdf = self.cache / f"{hand.name}-{digest}.urdf"
+        self.urdf.write_text(text, encoding="utf-8")
+        self.tau_max = joint_torque_limits(hand)
+        self._obj_files: dict = {}
+
+    # -------------------------------------------------------------- lifecycle
+    def close(self) -> None:
+        """Disconnect the client and remove its files."""
+        pb = _pb()
+        if pb.isConnected(self.cid):
+            pb.disconnect(self.cid)
+        self._tmp.cleanup()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # -------------------------------------------------------------- world
+    def _reset_world(self, obj, T_world_object, mass_scale, friction, support_z, environment=None):
+        pb, cid, p = _pb(), self.cid, self.params
+        pb.resetSimulation(physicsClientId=cid)
+        pb.setGravity(*GRAVITY, physicsClientId=cid)
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=p.dt, numSolverIterations=p.solver_iterations, numSubSteps=0,
+            physicsClientId=cid,
+        )  # fmt: skip
+        env = []
+        if support_z is not None:
+            shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=[0.6, 0.6, 0.02],
+                                            physicsClientId=cid)  # fmt: skip
+            vis = -1
+            if self.render is not None:
+                vis = pb.createVisualShape(
+                    pb.GEOM_BOX,
+                    halfExtents=[0.6, 0.6, 0.02],
+                    rgbaColor=[0.55, 0.45, 0.35, 1],
+                    physicsClientId=cid,
+                )
+            table = pb.createMultiBody(0.0, shape, vis, basePosition=[0, 0, support_z - 0.02],
+                                       physicsClientId=cid)  # fmt: skip
+            pb.changeDynamics(table, -1, lateralFriction=p.table_friction, physicsClientId=cid)
+            env.append(table)
+        self._environment = None
+        if environment is not None:
+            from .environments import build_environment
+
+            self._environment = build_environment(environment[0], pb, cid, **environment[1])
+            env.extend(self._environment.bodies)
+        key = obj.name + str(id(obj))
+        path = self._obj_files.get(key)
+        if path is None:
+            path = obj.export_parts_obj(self.cache / f"{obj.name}-{len(self._obj_files)}.obj")
+            self._obj_files[key] = path
+        shape = pb.createCollisionShape(pb.GEOM_MESH, fileName=str(path), physicsClientId=cid)
+        if shape < 0:
+            raise RuntimeError(f"object {obj.name!r}: pybullet could not load its parts {path}")
+        vis = -1
+        if self.render is not None:
+            mesh_path = self.cache / f"{obj.name}-visual.obj"
+            if not mesh_path.exists():
+                obj.export_obj(mesh_path)
+            vis = pb.createVisualShape(
+                pb.GEOM_MESH,
+                fileName=str(mesh_path),
+                rgbaColor=[0.85, 0.6, 0.2, 1],
+                physicsClientId=cid,
+            )
+        pos, quat = _pq(T_world_object)
+        body = pb.createMultiBody(
+            baseMass=float(obj.mass * mass_scale), baseCollisionShapeIndex=shape,
+            baseVisualShapeIndex=vis, basePosition=pos, baseOrientation=quat,
+            physicsClientId=cid,
+        )  # fmt: skip
+        inertia = np.diag(np.asarray(obj.inertia, float)) * mass_scale
+        pb.changeDynamics(
+            body, -1, localInertiaDiagonal=list(inertia), lateralFriction=1.0,
+            spinningFriction=0.0, rollingFriction=0.0, linearDamping=0.0, angularDamping=0.0,
+            collisionMargin=0.0005, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
+            physicsClientId=cid,
+        )  # fmt: skip
+        hand = pb.loadURDF(
+            str(self.urdf), basePosition=[0, 0, 5], useFixedBase=False,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=cid,
+        )  # fmt: skip
+        joint_idx, link_names = {}, {-1: self.hand.base_link}
+        for i in range(pb.getNumJoints(hand, physicsClientId=cid)):
+            info = pb.getJointInfo(hand, i, physicsClientId=cid)
+            link_names[i] = info[12].decode()
+            if info[2] != pb.JOINT_FIXED:
+                joint_idx[info[1].decode()] = i
+        self._qi = np.array([joint_idx[n] for n in self.hand.joint_names], int)
+        for link in link_names:
+            pb.changeDynamics(
+                hand,
+                link,
+                lateralFriction=friction,
+                spinningFriction=p.spinning_friction,
+                physicsClientId=cid,
+            )
+        pos_i, orn_i = pb.getDynamicsInfo(hand, -1, physicsClientId=cid)[3:5]
+        self._T_base_inertial = _T(pos_i, orn_i)
+        return body, hand, env
+
+    def _set_wrist_reset(self, hand_body, T_world_wrist):
+        pos, quat = _pq(T_world_wrist @ self._T_base_inertial)
+        _pb().resetBasePositionAndOrientation(hand_body, pos, quat, physicsClientId=self.cid)
+
+    def _wrist(self, hand_body) -> np.ndarray:
+        pos, quat = _pb().getBasePositionAndOrientation(hand_body, physicsClientId=self.cid)
+        return _T(pos, quat) @ _inv(self._T_base_inertial)
+
+    def _min_gap(self, a, b, dist=0.01) -> float:
+        rows = _pb().getClosestPoints(a, b, dist, physicsClientId=self.cid)
+        return min((r[8] for r in rows), default=dist)
+
+    # -------------------------------------------------------------- run
+    def execute(
+        self,
+        obj,
+        grasp,
+        *,
+        draw: PerturbationDraw | None = None,
+        disturbance: TaskDisturbance | None = None,
+        support: str = "table",
+        T_world_object: np.ndarray | None = None,
+        frames: int = 0,
+        camera: dict | None = None,
+        dry_run: bool = False,
+    ) -> ExecutionResult:
+        """Execute ``grasp`` on ``obj`` (see the module docstring).
+
+        Parameters
+        ----------
+        obj : ObjectModel
+        grasp : PlannedGrasp, GraspResult or dict
+            With ``T_object_wrist`` (4, 4), ``q_start`` (pre-grasp, default the open hand) and
+            ``q`` (n_joints,) the planned closed posture.
+        draw : PerturbationDraw, optional
+            The trial's error (default none).
+        disturbance : TaskDisturbance, optional
+            The task after the lift (default: lift and hold only).
+        support : {"table", "none"}
+            A table under the object (lift trials) or free space.
+        T_world_object : (4, 4), optional
+            Nominal object pose; default: upright design pose on the table (``support="table"``)
+            or the disturbance's first tool pose (free space).
+        frames : int
+            Number of frames to render over the trial (needs ``render`` set on the executor).
+        camera : dict, optional
+            ``target`` (3,), ``distance``, ``yaw``, ``pitch`` (deg) of the frames' camera.
+        dry_run : bool
+            Stop after the reach: a successful result with an empty trace if reachable.
+        """
+        pb, cid, p = _pb(), self.cid, self.params
+        t_wall = time.perf_counter()
+        if support not in ("table", "none"):
+            raise ExecutionInputError(f"support must be 'table' or 'none'; found {support!r}.")
+        T_ow, q_start, q_goal = _grasp_fields(grasp)
+        hand = self.hand
+        q_goal = hand.clip(q_goal)
+        q_start = hand.zero() if q_start is None else hand.clip(np.asarray(q_start, float))
+        draw = draw or Perturbation.none()
+
+        # nominal object pose in the world
+        support_z = None
+        if T_world_object is None:
+            T_world_object = np.eye(4)
+            if disturbance is not None and disturbance.T_task_tool is not None:
+                T_world_object[:3, :3] = disturbance.T_task_tool[0, :3, :3]
+            else:
+                T_world_object[:3, :3] = np.asarray(obj.T_design_object)[:3, :3]
+            v = np.asarray(obj.mesh.vertices) @ T_world_object[:3, :3].T
+            T_world_object[:3, 3] = [0.0, 0.0, 0.3 - v[:, 2].min()]
+        in_env = disturbance is not None and disturbance.environment is not None
+        if in_env:  # the task frame is the world: the tool starts at its first recorded pose
+            T_world_object = np.asarray(disturbance.T_task_tool[0], float)
+            support = "none"
+        T_world_object = np.asarray(T_world_object, float)
+        if support == "table":
+            v = np.asarray(obj.mesh.vertices) @ T_world_object[:3, :3].T + T_world_object[:3, 3]
+            support_z = float(v[:, 2].min())
+        # the actual object: nominal x error (on a table: kept on the table)
+        T_act = T_world_object.copy()
+        T_act[:3, :3] = draw.T_error[:3, :3] @ T_world_object[:3, :3]
+        T_act[:3, 3] = T_world_object[:3, 3] + draw.T_error[:3, 3]
+        keep_z = support_z
+        if in_env:  # the error never pushes the tool below its recorded lowest point
+            v = np.asarray(obj.mesh.vertices) @ T_world_object[:3, :3].T + T_world_object[:3, 3]
+            keep_z = float(v[:, 2].min())
+        if keep_z is not None:
+            v = np.asarray(obj.mesh.vertices) @ T_act[:3, :3].T + T_act[:3, 3]
+            T_act[2, 3] += max(0.0, keep_z - v[:, 2].min()) if in_env else keep_z - v[:, 2].min()
+        obj_body, hand_body, env = self._reset_world(
+            obj, T_act, draw.mass_scale, p.friction * draw.friction_scale, support_z,
+            (disturbance.environment, dict(disturbance.env_params)) if in_env else None,
+        )  # fmt: skip
+        T_ww = T_world_object @ T_ow  # planned wrist pose (the robot knows the nominal pose)
+
+        def fail_early(label, message, backoff=0.0):
+            z = np.zeros(0)
+            return ExecutionResult(
+                False, label, "reach", 0.0, message, z, np.zeros(0, dtype="<U5"), z, z,
+                np.zeros(0, int), backoff, draw, 0.0, time.perf_counter() - t_wall,
+            )  # fmt: skip
+
+        # ---------------------------------------------------------- reach (guarded)
+        from .autograsp import palm_direction
+
+        T_plan = T_ww
+        # pre-grasps tried in turn: the planned one, the open hand (a robot opens wider when it
+        # would hit the object), then pre-shapes part-way to the closed grasp (when the open
+        # fingers would go through the table)
+        tries = [q_start, hand.zero()] + [q_start + s * (q_goal - q_start) for s in p.preshapes]
+        why = ""
+        for q_pre in tries:
+            for i, qi in enumerate(self._qi):
+                pb.resetJointState(hand_body, int(qi), float(q_pre[i]), physicsClientId=cid)
+            approach = T_plan[:3, :3] @ palm_direction(hand, q_pre)
+            backoff, step, T_ww = 0.0, 0.001, T_plan
+            self._set_wrist_reset(hand_body, T_ww)
+            while self._min_gap(hand_body, obj_body) < -p.reach_tol and backoff <= p.backoff:
+                backoff += step
+                T_ww = T_ww.copy()
+                T_ww[:3, 3] -= step * approach
+                self._set_wrist_reset(hand_body, T_ww)
+            if backoff > p.backoff:
+                why = why or (
+                    f"the pre-grasp overlaps {obj.name} even after backing off "
+                    f"{p.backoff * 1e3:.0f} mm along the approach axis"
+                )
+                continue
+            if any(self._min_gap(hand_body, e) < -p.reach_tol for e in env):
+                why = "every pre-grasp (planned, open, pre-shaped) overlaps the table"
+                continue
+            q_start, why = q_pre, ""
+            break
+        if why:
+            return fail_early("unreachable", why, backoff)
+        if dry_run:
+            r = fail_early(None, "", backoff)
+            r.success, r.phase = True, None
+            return r
+        pos, quat = _pq(T_ww @ self._T_base_inertial)
+        wrist_c = pb.createConstraint(hand_body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
+                                      [0, 0, 0], pos, childFrameOrientation=quat,
+                                      physicsClientId=cid)  # fmt: skip
+        pb.changeConstraint(wrist_c, pos, quat, maxForce=p.wrist_max_force, physicsClientId=cid)
+        opos, oquat = _pq(T_act)
+        fixture = pb.createConstraint(obj_body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
+                                      [0, 0, 0], opos, childFrameOrientation=oquat,
+                                      physicsClientId=cid)  # fmt: skip
+        pb.changeConstraint(fixture, opos, oquat, maxForce=1e4, physicsClientId=cid)
+
+        # ---------------------------------------------------------- motor targets
+        # every closing joint squeezes, also one the planner pre-set at its contact (a
+        # thumb placed on the object): its direction is the hand's own closing direction
+        direction = closing_directions(hand)
+        prismatic = np.array([j.kind == "prismatic" for j in hand.movable_joints])
+        extra = np.where(prismatic, p.squeeze_prismatic, p.squeeze)
+        q_target = np.clip(q_goal + direction * extra, hand.lower, hand.upper)
+        # fast enough to follow the closing ramp (min-jerk peak rate = 1.875 x mean)
+        span = np.abs(q_target - q_start)
+        vel_max = np.maximum([float(j.velocity) for j in hand.movable_joints],
+                             2.5 * span / p.close_time)  # fmt: skip
+
+        def motors(q_cmd):
+            for i, qi in enumerate(self._qi):
+                pb.setJointMotorControl2(
+                    hand_body, int(qi), pb.POSITION_CONTROL, targetPosition=float(q_cmd[i]),
+                    force=float(self.tau_max[i]), positionGain=0.3, velocityGain=1.0,
+                    maxVelocity=vel_max[i], physicsClientId=cid,
+                )  # fmt: skip
+
+        # ---------------------------------------------------------- timeline
+        n_close = max(1, round(p.close_time / p.dt))
+        n_settle = round(p.settle_time / p.dt)
+        n_lift = 0 if in_env else round(p.lift_time / p.dt)
+        n_hold = 0 if in_env else round(p.hold_time / p.dt)
+        n_task = 0
+        if disturbance is not None:
+            n_task = round(disturbance.duration / p.dt)
+        n_pre = n_close + n_settle
+        n_total = n_pre + n_lift + n_hold + n_task
+        rec_every = max(1, round(1.0 / (p.record_hz * p.dt)))
+        frame_steps = set()
+        if frames and self.render is not None:
+            frame_steps = {int(k) for k in np.linspace(0, n_total - 1, frames).round()}
+        out_frames: list = []
+        self._cam_target = None
+
+        times, phases, slip_p, slip_a, ncon = [], [], [], [], []
+        T_ref_rel = None  # object pose in the wrist frame after the squeeze
+        T_lift_end = None
+        T_tool0_wrist = None
+        failure = phase_fail = None
+        fail_time = float("nan")
+        message = ""
+        end_step = n_total
+        window = round(p.drop_window / p.dt)
+        dist_t = disturbance.times if disturbance is not None else None
+        ang_tol = np.deg2rad(p.angle_tol_deg)
+
+        for k in range(n_total):
+            # --- phase and references
+            if k < n_close:
+                phase = "close"
+                motors(q_start + _mj((k + 1) / n_close) * (q_target - q_start))
+                T_cmd = T_ww
+            elif k < n_pre:
+                phase = "settle"
+                T_cmd = T_ww
+            elif k < n_pre + n_lift + n_hold:
+                phase = "lift"
+                u = _mj((k - n_pre + 1) / max(n_lift, 1))
+                T_cmd = T_ww.copy()
+                T_cmd[2, 3] += p.lift_height * u
+            else:
+                phase = "task"
+                if T_lift_end is None:
+                    T_lift_end = T_cmd.copy()
+                t = (k - n_pre - n_lift - n_hold + 1) * p.dt
+                i = min(int(np.searchsorted(dist_t, t - 1e-12)), len(dist_t) - 1)
+                if disturbance.T_task_tool is not None:
+                    if T_tool0_wrist is None:  # relocalise the tool in the hand
+                        T_o = self._obj_pose(obj_body)
+                        T_tool0_wrist = _inv(T_o) @ self._wrist(hand_body)
+                        T_world_task = (np.eye(4) if in_env else
+                                        T_o @ _inv(disturbance.T_task_tool[0]))  # fmt: skip
+                    T_cmd = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
+                w = disturbance.wrench[i]
+                pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
+                R_o = _quat_R(quat_o)
+                pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o),
+                                      pb.WORLD_FRAME, physicsClientId=cid)  # fmt: skip
+                pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,
+                                       physicsClientId=cid)  # fmt: skip
+                if self._environment is not None and self._environment.virtual is not None:
+                    v_o, w_o = pb.getBaseVelocity(obj_body, physicsClientId=cid)
+                    f_v, tau_v, _ = self._environment.virtual(
+                        np.asarray(pos_o), R_o, np.asarray(v_o), np.asarray(w_o)
+                    )
+                    pb.applyExternalForce(obj_body, -1, list(f_v), list(pos_o), pb.WORLD_FRAME,
+                                          physicsClientId=cid)  # fmt: skip
+                    pb.applyExternalTorque(obj_body, -1, list(tau_v), pb.WORLD_FRAME,
+                                           physicsClientId=cid)  # fmt: skip
+            if k == n_close:  # release the fixture: the object settles into the grasp
+                T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
+                pb.removeConstraint(fixture, physicsClientId=cid)
+            if k == n_pre:  # the grasp reference: the object pose in the wrist after settling
+                T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
+            if k >= n_pre or k == 0:
+                pos, quat = _pq(T_cmd @ self._T_base_inertial)
+                f_w = p.task_wrist_force if in_env and phase == "task" else p.wrist_max_force
+                pb.changeConstraint(wrist_c, pos, quat, maxForce=f_w,
+                                    physicsClientId=cid)  # fmt: skip
+            pb.stepSimulation(physicsClientId=cid)
+            if k in frame_steps:
+                out_frames.append(((k - n_pre) * p.dt, phase, self._frame(obj_body, camera)))
+            if k < n_close:
+                continue
+            # --- monitor (while settling: against the pose at the release)
+            T_w = self._wrist(hand_body)
+            rel = _inv(T_w) @ self._obj_pose(obj_body)
+            dp = float(np.linalg.norm(rel[:3, 3] - T_ref_rel[:3, 3]))
+            da = _angle(T_ref_rel[:3, :3].T @ rel[:3, :3])
+            t_rel = (k - n_pre + 1) * p.dt
+            record = k >= n_pre and (k - n_pre) % rec_every == 0
+            if failure is None:
+                blocked = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
+                pressed = phase == "task" and any(
+                    sum(c[9] for c in pb.getContactPoints(hand_body, e, physicsClientId=cid))
+                    > p.collision_force
+                    for e in env
+                )
+                if blocked or pressed:
+                    failure, phase_fail, fail_time = "collision", phase, t_rel
+                    message = (
+                        "the wrist could not follow its reference (blocked)"
+                        if blocked
+                        else "the hand pressed the environment"
+                    )
+                    end_step = k + 1
+                    record = True
+                elif (dp > p.pos_tol or da > ang_tol) if k >= n_pre else dp > p.settle_tol:
+                    phase_fail, fail_time = phase, t_rel
+                    failure = "pending"
+                    end_step = min(n_total, k + 1 + window)
+                    message = (
+                        f"slip {dp * 1e3:.1f} mm / {np.rad2deg(da):.1f} deg exceeded the "
+                        f"tolerance {p.pos_tol * 1e3:.0f} mm / {p.angle_tol_deg:.0f} deg"
+                        if k >= n_pre
+                        else f"the object moved {dp * 1e3:.0f} mm while settling into the "
+                        f"grasp (more than {p.settle_tol * 1e3:.0f} mm)"
+                    )
+                    record = True
+            n_c = -1
+            if record or k + 1 >= end_step:
+                n_c = len(pb.getContactPoints(hand_body, obj_body, physicsClientId=cid))
+                times.append(t_rel)
+                phases.append(phase)
+                slip_p.append(dp)
+                slip_a.append(da)
+                ncon.append(n_c)
+            if k + 1 >= end_step:
+                if failure == "pending":
+                    failure = "drop" if n_c == 0 else "slip"
+                break
+        if failure == "pending":  # the trial ended inside the drop window
+            failure = "drop" if ncon and ncon[-1] == 0 else "slip"
+        sim_s = (min(end_step, n_total) - n_pre) * p.dt
+        return ExecutionResult(
+            success=failure is None,
+            failure=failure,
+            phase=phase_fail,
+            fail_time=fail_time,
+            message=message,
+            times=np.asarray(times),
+            phase_trace=np.asarray(phases),
+            slip_position=np.asarray(slip_p),
+            slip_angle=np.asarray(slip_a),
+            n_contacts=np.asarray(ncon, int),
+            backoff=backoff,
+            draw=draw,
+            sim_seconds=sim_s,
+            wall_seconds=time.perf_counter() - t_wall,
+            frames=out_frames,
+        )
+
+    def reach_failure(self, obj, grasp, **kwargs) -> str | None:
+        """The reach failure message of ``grasp`` (None = reachable), see :meth:`execute`."""
+        r = self.execute(obj, grasp, dry_run=True, **kwargs)
+        return None if r.success else r.message
+
+    def _obj_pose(self, body) -> np.ndarray:
+        pos, quat = _pb().getBasePositionAndOrientation(body, physicsClientId=self.cid)
+        return _T(pos, quat)
+
+    def _frame(self, obj_body, camera) -> np.ndarray:
+        pb = _pb()
+        cam = dict(distance=0.45, yaw=45.0, pitch=-25.0)
+        cam.update(camera or {})
+        target = cam.get("target")
+        if target is None:  # the object's first rendered position, so the motion shows
+            if self._cam_target is None:
+                self._cam_target = self._obj_pose(obj_body)[:3, 3] + [0.0, 0.0, 0.05]
+            target = self._cam_target
+        w, h = self.render
+        view = pb.computeViewMatrixFromYawPitchRoll(
+            list(map(float, target)), cam["distance"], cam["yaw"], cam["pitch"], 0.0, 2
+        )
+        proj = pb.computeProjectionMatrixFOV(50.0, w / h, 0.01, 5.0)
+        img = pb.getCameraImage(w, h, view, proj, renderer=pb.ER_TINY_RENDERER,
+                                physicsClientId=self.cid)  # fmt: skip
+        rgba = np.reshape(np.asarray(img[2], dtype=np.uint8), (h, w, 4))
+        return rgba[:, :, :3].copy()
+
+
+def execute_grasp(hand, obj, grasp, *, params: ExecutionParams | None = None, **kwargs):
+    """One :meth:`Executor.execute` in a fresh executor (closed afterwards)."""
+    with Executor(hand, params) as ex:
+        return ex.execute(obj, grasp, **kwargs)
