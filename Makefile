@@ -40,8 +40,16 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp run grasp_renders
 	$(BIN)/taskgrasp run benchmark_sim
 	$(BIN)/taskgrasp run task_models
+	$(BIN)/taskgrasp run twc_recorded_comparison
+	$(BIN)/taskgrasp run force_motion_lfd
 	$(BIN)/taskgrasp run recognition_cv
 	$(BIN)/taskgrasp run benchmark_recognition
+	$(BIN)/taskgrasp run benchmark_planner
+	$(BIN)/taskgrasp run planner_comparison
+	$(BIN)/taskgrasp run task_vs_epsilon
+	$(BIN)/taskgrasp run uncertainty
+	$(BIN)/taskgrasp run task_execution
+	$(BIN)/taskgrasp run lift_success
 	$(BIN)/python -m reports.build
 
 report: $(STAMP)

@@ -41,6 +41,7 @@ __all__ = [
     "coarse_to_fine",
     "grid_search",
     "palm_gap",
+    "palm_reach",
     "score_key",
     "snap_palm",
     "spread_stage",
@@ -95,16 +96,47 @@ def palm_gap(hand, obj, T_object_wrist, q, *, client=None, query: float = 0.05) 
     return min(gaps)
 
 
+def _shape_bound(shape) -> float:
+    """Distance from a shape's centre that bounds all of its points (m)."""
+    if shape.kind == "capsule":
+        return shape.size[0] + shape.size[1] / 2
+    if shape.kind == "cylinder":
+        return float(np.hypot(shape.size[0], shape.size[1] / 2))
+    if shape.kind == "box":
+        return float(np.linalg.norm(shape.size)) / 2
+    return float(shape.size[0])
+
+
+def palm_reach(hand, pad, q) -> float:
+    """Largest distance (m) of a palm-link point from the thumb's fingertip-cap centre at
+    posture ``q``: rotating the hand about the cap by ``a`` rad moves the palm by at most
+    ``palm_reach * a``, so it changes the palm gap by at most that much."""
+    poses = hand.fk(q)
+    T_pad = poses[pad.link] @ pad.T_link_pad
+    centre = T_pad[:3, 3] - pad.radius * T_pad[:3, 2]
+    palm = set(hand.palm_links)
+    return max(
+        float(np.linalg.norm((poses[sh.link] @ sh.T_link_shape)[:3, 3] - centre)) + _shape_bound(sh)
+        for sh in hand.shapes
+        if sh.link in palm
+    )
+
+
 def snap_palm(hand, obj, pad, labels, c: ThumbCandidate, half_width: float, *,
-              target: float = 2e-4, iterations: int = 10) -> ThumbCandidate:  # fmt: skip
+              target: float = 2e-4, iterations: int = 8) -> ThumbCandidate:  # fmt: skip
     """The candidate with its pitch moved within ``+- half_width`` (rad) so that the palm
-    just touches the object (gap in ``[0, 2 target]``), or ``c`` unchanged when the palm gap
-    has the same sign at both ends of the interval."""
+    just touches the object (gap in ``[0, 2 target]``), or ``c`` unchanged when no pitch of
+    the interval can (the gap at its centre exceeds what the rotation can change, see
+    :func:`palm_reach`) or the gap has the same sign at both ends."""
 
     def gap(pitch):
         T, q = thumb_candidate(hand, pad, labels, replace(c, pitch=pitch))
         return palm_gap(hand, obj, T, q) - target
 
+    g_c = gap(c.pitch)
+    q = thumb_posture(hand, c.flexion, c.spread)
+    if abs(g_c) > palm_reach(hand, pad, q) * half_width:
+        return c
     lo, hi = c.pitch - half_width, c.pitch + half_width
     g_lo, g_hi = gap(lo), gap(hi)
     if g_lo * g_hi > 0:

@@ -169,3 +169,25 @@ def test_coarse_to_fine_spends_fewer_evaluations_and_finds_a_grid_best(barrett, 
     # hardest case we measured; mug/sphere/cylinder-power found the grid's best exactly)
     assert len(fast) < 0.2 * len(full)
     assert best_fast.epsilon >= 0.8 * best_full.epsilon
+
+
+def test_palm_reach_bounds_the_palm_motion_of_a_pitch_change(barrett, cylinder_labels):
+    """Rotating about the fingertip cap by da moves every palm point by <= reach * da."""
+    from taskgrasp.planning.search import palm_reach
+
+    _, labels = cylinder_labels
+    pad = thumb_pad(barrett)
+    c = ThumbCandidate(2, 1, -20 * DEG, 60 * DEG, 0.0)
+    T0, q = thumb_candidate(barrett, pad, labels, c)
+    moved = 0.0
+    for da in (0.01, 0.05):
+        T1, _ = thumb_candidate(
+            barrett, pad, labels, ThumbCandidate(2, 1, c.pitch + da, c.flexion, 0)
+        )
+        for sh, T_base_shape in barrett.shape_poses(q):
+            if sh.link in barrett.palm_links:
+                p0, p1 = (T0 @ T_base_shape)[:3, 3], (T1 @ T_base_shape)[:3, 3]
+                moved = max(moved, np.linalg.norm(p1 - p0) / da)
+    reach = palm_reach(barrett, pad, q)
+    assert moved <= reach  # shape centres move by at most reach * angle
+    assert moved > 0.3 * reach  # and the bound is not vacuous
