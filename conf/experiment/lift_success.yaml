@@ -27,7 +27,7 @@ grasp_types:         # dissertation 6.4.3: power except bowl, tape, onion (preci
   spoon: lateral_pinch
 planning:            # keywords of taskgrasp.planning.plan
   planner: thumb_refine
-  max_labels: 8      # null = every thumb label (slower)
+  max_labels: 30     # null = every thumb label (slower)
   top_n: 100        # the first of these whose hand clears the table is executed
 perturbation:        # taskgrasp.sim.execution.Perturbation (means: 1 cm, 3 deg, as 6.4.3)
   position: 0.01

@@ -25,10 +25,42 @@ from taskgrasp.sim.contacts import Contacts
 
 from .thumb import PlanningInputError
 
-__all__ = ["REJECTIONS", "Evaluation", "Evaluator", "TaskWrenches"]
+__all__ = ["REJECTIONS", "Evaluation", "Evaluator", "TaskWrenches", "lowest_point", "table_support"]
+
+
+def _shape_lowest(shape, T_object_shape: np.ndarray, n: np.ndarray) -> float:
+    """Smallest ``n . x`` over the points of one collision primitive at ``T_object_shape``."""
+    c, R = T_object_shape[:3, 3], T_object_shape[:3, :3]
+    if shape.kind == "box":
+        return float(n @ c - np.abs(n @ R) @ (np.asarray(shape.size) / 2))
+    if shape.kind == "sphere":
+        return float(n @ c - shape.size[0])
+    r, length = shape.size
+    a = float(n @ R[:, 2])  # capsules and cylinders lie along their frame's z
+    if shape.kind == "capsule":
+        return float(n @ c - abs(a) * length / 2 - r)
+    return float(n @ c - abs(a) * length / 2 - r * np.sqrt(max(0.0, 1.0 - a * a)))
+
+
+def lowest_point(hand, q, T_object_wrist, normal) -> float:
+    """Smallest ``normal . x`` (m) over the hand's collision shapes at posture ``q``."""
+    n = np.asarray(normal, float)
+    T = np.asarray(T_object_wrist, float)
+    return min(_shape_lowest(sh, T @ T_b, n) for sh, T_b in hand.shape_poses(q, check=False))
+
+
+def table_support(obj, R_world_object=None) -> tuple[np.ndarray, float]:
+    """The table an object rests on, as ``(normal, offset)`` in the object frame: the free
+    half-space is ``normal . x >= offset``. ``R_world_object`` (3, 3) is its resting
+    orientation (default: its design frame, z up)."""
+    R = np.asarray(obj.T_design_object, float)[:3, :3] if R_world_object is None else R_world_object
+    n = np.asarray(R, float).T @ np.array([0.0, 0.0, 1.0])
+    return n, float(np.min(np.asarray(obj.mesh.vertices) @ n))
+
 
 #: Why a candidate has no score: autograsp failures, type violations, no wrench space.
 REJECTIONS = (
+    "support_collision",
     "initial_collision",
     "no_contact",
     "palm_required",
@@ -132,6 +164,9 @@ class Evaluator:
         Friction coefficient and friction-pyramid edges (6.4.2: 0.9 and 8).
     self_collision : bool
         Passed to autograsp (the Shadow hand needs it).
+    support : (normal (3,), offset) , optional
+        A supporting plane (a table, :func:`table_support`) in the object frame: a candidate
+        whose hand reaches below it, open or closed, is rejected (``support_collision``).
     """
 
     def __init__(
@@ -144,6 +179,7 @@ class Evaluator:
         mu: float = 0.9,
         m: int = 8,
         self_collision: bool | None = None,
+        support: tuple | None = None,
     ):
         if grasp_type is not None and grasp_type not in BARRETT_TYPES:
             raise PlanningInputError(
@@ -157,6 +193,10 @@ class Evaluator:
         self.self_collision = (
             hand.name == "shadow_hand" if self_collision is None else bool(self_collision)
         )
+        self.support = None
+        if support is not None:
+            n, offset = support
+            self.support = (np.asarray(n, float) / np.linalg.norm(n), float(offset))
         self.n_evaluations = 0
 
     @property
@@ -174,18 +214,29 @@ class Evaluator:
             return "palm_forbidden"
         return None
 
+    def _below_support(self, T_object_wrist, q) -> bool:
+        n, offset = self.support
+        return lowest_point(self.hand, q, T_object_wrist, n) < offset - 1e-4
+
     def __call__(self, T_object_wrist, q_start, **meta) -> Evaluation:
         """Evaluate one candidate (costs one evaluation)."""
         from taskgrasp.wrench import DegenerateGraspError, coverage_curve
 
         index = self.n_evaluations
         self.n_evaluations += 1
+        if self.support is not None and self._below_support(T_object_wrist, q_start):
+            q0 = np.asarray(q_start, float)
+            return Evaluation(np.asarray(T_object_wrist, float), q0, q0, Contacts.empty(),
+                              "support_collision", index=index, meta=meta)  # fmt: skip
         res = autograsp(
             self.hand, self.obj, T_object_wrist, q_start, self_collision=self.self_collision
         )
         out = Evaluation(res.T_object_wrist, res.q_start, res.q, res.contacts, res.failure,
                          index=index, meta=meta)  # fmt: skip
         if res.failure is not None:
+            return out
+        if self.support is not None and self._below_support(res.T_object_wrist, res.q):
+            out.rejected = "support_collision"  # a finger closed through the table
             return out
         out.palm_contact = res.contacts.has_palm
         out.rejected = self._palm_rule(out.palm_contact)

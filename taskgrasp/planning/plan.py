@@ -147,8 +147,8 @@ def _grid_chunk(args) -> list[Evaluation]:
     """Worker: stage 1 of the grid for some labels (a fresh process, its own pybullet)."""
     from taskgrasp.models.hands import HANDS
 
-    hand_key, obj, grasp_type, task, labels, grid, ids, both, sphere = args
-    ev = Evaluator(HANDS[hand_key](), obj, grasp_type, task)
+    hand_key, obj, grasp_type, task, labels, grid, ids, both, sphere, support = args
+    ev = Evaluator(HANDS[hand_key](), obj, grasp_type, task, support=support)
     return grid_search(ev, labels, grid, label_ids=ids, both_directions=both,
                        search_spread=sphere, stage1_only=True)  # fmt: skip
 
@@ -158,7 +158,7 @@ def _parallel_grid(ev, labels, grid, ids, both, sphere, n_jobs, bar) -> list[Eva
 
     hand_key = _HAND_KEYS[ev.hand.name]
     chunks = [ids[i : i + 4] for i in range(0, len(ids), 4)]
-    args = [(hand_key, ev.obj, ev.grasp_type, ev.task, labels, grid, c, both, sphere)
+    args = [(hand_key, ev.obj, ev.grasp_type, ev.task, labels, grid, c, both, sphere, ev.support)
             for c in chunks]  # fmt: skip
     out = []
     with ProcessPoolExecutor(n_jobs, mp_context=mp.get_context("spawn")) as pool:
@@ -212,6 +212,7 @@ def plan(
     twc_ref: str | None = None,
     tms_ref: str | None = None,
     labels_ref: str | None = None,
+    support: tuple | None = None,
     obj=None,
     progress: bool = False,
 ) -> PlanResult:
@@ -263,6 +264,10 @@ def plan(
     twc_ref, tms_ref, labels_ref : str, optional
         ``name@version`` of the twc, tms and thumb_placements datasets (default: the recipes
         in ``conf/dataset/``).
+    support : (normal, offset), optional
+        A table under the object (object frame, see
+        :func:`taskgrasp.planning.evaluate.table_support`): candidates reaching below it are
+        rejected.
     obj : ObjectModel, optional
         Use this model instead of the library's (e.g. a scaled object); ``object`` names it.
     progress : bool
@@ -298,7 +303,8 @@ def plan(
         if task
         else None
     )
-    ev = Evaluator(model, obj, None if planner == "graspit_sa" else robot_type, wrenches)
+    ev = Evaluator(model, obj, None if planner == "graspit_sa" else robot_type, wrenches,
+                   support=support)  # fmt: skip
     if grid is None:
         grid = SearchGrid() if hand == "barrett" else SearchGrid(flexion=(0.0, 2.0),
                                                                  flexion_step=0.1,
@@ -363,6 +369,8 @@ def plan(
                   both_directions=both_directions, budget=budget, arm=arm,
                   effort_top=effort_top, weight=weight, threshold=threshold,
                   twc_samples=twc_samples, f_max=f_max, grid=grid.__dict__,
-                  twc_ref=twc_ref, tms_ref=tms_ref, labels_ref=labels_ref)  # fmt: skip
+                  twc_ref=twc_ref, tms_ref=tms_ref, labels_ref=labels_ref,
+                  support=None if ev.support is None
+                  else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip
     return PlanResult(object, model.name, task, robot_type, planner, rank, grasps, evals,
                       time.perf_counter() - t0, wrenches, config)  # fmt: skip

@@ -224,11 +224,13 @@ def lift_job(args: dict) -> dict:
     from taskgrasp.models.hands import HANDS
     from taskgrasp.models.objects import get_object
     from taskgrasp.planning import plan
+    from taskgrasp.planning.evaluate import table_support
 
     name, gtype = args["object"], args["grasp_type"]
     t0 = time.perf_counter()
+    # the planner knows the table the object rests on (its design frame, z up, as executed)
     res = plan(name, args["hand"], task=None, grasp_type=gtype, rank="epsilon", seed=args["seed"],
-               **args["planning"])  # fmt: skip
+               support=table_support(get_object(name)), **args["planning"])  # fmt: skip
     plan_s = time.perf_counter() - t0
     row = {"object": name, "grasp_type": gtype, "planned": len(res.grasps),
            "evaluations": res.n_evaluations, "plan_s": plan_s}  # fmt: skip

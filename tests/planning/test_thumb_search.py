@@ -191,3 +191,32 @@ def test_palm_reach_bounds_the_palm_motion_of_a_pitch_change(barrett, cylinder_l
     reach = palm_reach(barrett, pad, q)
     assert moved <= reach  # shape centres move by at most reach * angle
     assert moved > 0.3 * reach  # and the bound is not vacuous
+
+
+def test_support_plane_rejects_hands_through_the_table(barrett):
+    """Lowest points of primitives against analytic values; a table under the object
+    rejects every candidate whose hand reaches below it, and only those."""
+    from taskgrasp.planning.evaluate import lowest_point, table_support
+
+    obj = get_object("box")
+    n, offset = table_support(obj)
+    v = np.asarray(obj.mesh.vertices) @ n
+    assert offset == pytest.approx(v.min())
+    T = np.eye(4)
+    T[:3, 3] = 0.5 * n  # hand high above: its lowest point is 0.5 m + the lowest shape offset
+    low0 = lowest_point(barrett, barrett.zero(), np.eye(4), n)
+    assert lowest_point(barrett, barrett.zero(), T, n) == pytest.approx(low0 + 0.5)
+    labels = label_object(obj, np.random.default_rng(0))
+    free = Evaluator(barrett, obj, "precision")
+    table = Evaluator(barrett, obj, "precision", support=(n, offset))
+    grid = SearchGrid(step=15 * DEG)
+    a = grid_search(free, labels, grid, label_ids=range(0, len(labels), 8))
+    b = grid_search(table, labels, grid, label_ids=range(0, len(labels), 8))
+    assert len(a) == len(b) and table.n_evaluations == len(b)
+    hit = [y for y in b if y.rejected == "support_collision"]
+    assert hit  # some candidates come from below the box
+    for x, y in zip(a, b, strict=True):
+        if y.rejected != "support_collision":
+            assert y.rejected == x.rejected and y.epsilon == x.epsilon or np.isnan(x.epsilon)
+            for q in (y.q_start, y.q):
+                assert lowest_point(barrett, q, y.T_object_wrist, n) >= offset - 1e-4
