@@ -289,6 +289,10 @@ def plan(
     if top_n < 1 or n_jobs < 1 or budget < 1:
         raise PlanningInputError("top_n, n_jobs and budget must be >= 1")
     rank = rank or ("coverage" if task else "epsilon")
+    if rank in ("weighted", "serial") and (arm is None or task is None):
+        raise PlanningInputError(
+            f"rank={rank} needs the motion effort: give a task and arm=puma560 (or another)"
+        )
     t0 = time.perf_counter()
     store = store or DatasetStore(paths.datasets_root())
     obj = obj if obj is not None else get_object(object)
@@ -342,10 +346,6 @@ def plan(
     if bar is not None:
         bar.close()
     good = [e for e in evals if e.scored and e.force_closure]
-    if rank in ("weighted", "serial") and arm is None:
-        raise PlanningInputError(
-            f"rank={rank} needs the motion effort: give arm=puma560 (or another)"
-        )
     effort = np.full(len(good), np.nan)
     if arm is not None and task is not None and good:
         by_cov = sorted(range(len(good)), key=lambda i: score_key(good[i]), reverse=True)

@@ -89,6 +89,8 @@ def test_plan_rejects_bad_names(store):
         plan("mug", planner="magic", store=store)
     with pytest.raises(PlanningInputError, match="human types"):
         plan("mug", grasp_type="big_wrap", store=store)
+    with pytest.raises(PlanningInputError, match="needs the motion effort"):
+        plan("mug", rank="serial", store=store)  # refused before any search
 
 
 @pytest.mark.parametrize(
