@@ -94,7 +94,9 @@ def cmd_plan(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     hand, obj = HANDS[kw.get("hand", "barrett")](), get_object(result.object)
     for g in result.grasps[: int(extra["render"])]:
-        title = f"#{g.rank} eps {g.epsilon:.3f} Q {g.coverage:.2f}"
+        title = f"#{g.rank} epsilon {g.epsilon:.3f}"
+        if g.coverage == g.coverage:  # a task was given (coverage is not NaN)
+            title += f", Q(k0) {g.coverage:.2f}"
         fig = plot_grasp(g, hand, obj, title=title, note="simulated grasp (taskgrasp plan)")
         fig.savefig(out / f"grasp_{g.rank}.png", dpi=110)
         write_grasp_html(g, hand, obj, out / f"grasp_{g.rank}.html")
