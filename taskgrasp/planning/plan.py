@@ -129,8 +129,8 @@ class PlanResult:
         return pd.DataFrame(rows)
 
 
-def resolve_type(hand, grasp_type: str | None) -> str | None:
-    """A robot grasp type from a robot or human type name (Table 3), validated for ``hand``."""
+def resolve_type(grasp_type: str | None) -> str | None:
+    """A robot grasp type from a robot or human type name (Table 3)."""
     from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
 
     if grasp_type is None or grasp_type in BARRETT_TYPES:
@@ -297,7 +297,7 @@ def plan(
     store = store or DatasetStore(paths.datasets_root())
     obj = obj if obj is not None else get_object(object)
     model = HANDS[hand]()
-    robot_type = resolve_type(model, grasp_type)
+    robot_type = resolve_type(grasp_type)
     if f_max is None:
         f_max = float((model.extra or {}).get("f_max", np.inf))
     wrenches = (

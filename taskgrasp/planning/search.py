@@ -33,6 +33,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from taskgrasp.sim.autograsp import _gap, shape_bound
+
 from .evaluate import Evaluation, Evaluator
 from .thumb import SearchGrid, pad_target, thumb_pad, thumb_posture, wrist_from_thumb
 
@@ -88,23 +90,7 @@ def palm_gap(hand, obj, T_object_wrist, q, *, client=None, query: float = 0.05) 
     lh, ob = client.hand(hand), client.object(obj)
     lh.set_wrist(T_object_wrist)
     lh.set_q(q)
-    gaps = [
-        min((r[8] for r in pb.getClosestPoints(lh.body, ob, query, linkIndexA=lh.link_index[n],
-                                                 physicsClientId=lh.cid)), default=query)
-        for n in hand.palm_links
-    ]  # fmt: skip
-    return min(gaps)
-
-
-def _shape_bound(shape) -> float:
-    """Distance from a shape's centre that bounds all of its points (m)."""
-    if shape.kind == "capsule":
-        return shape.size[0] + shape.size[1] / 2
-    if shape.kind == "cylinder":
-        return float(np.hypot(shape.size[0], shape.size[1] / 2))
-    if shape.kind == "box":
-        return float(np.linalg.norm(shape.size)) / 2
-    return float(shape.size[0])
+    return min(_gap(pb, lh, ob, n, query) for n in hand.palm_links)
 
 
 def palm_reach(hand, pad, q) -> float:
@@ -116,7 +102,7 @@ def palm_reach(hand, pad, q) -> float:
     centre = T_pad[:3, 3] - pad.radius * T_pad[:3, 2]
     palm = set(hand.palm_links)
     return max(
-        float(np.linalg.norm((poses[sh.link] @ sh.T_link_shape)[:3, 3] - centre)) + _shape_bound(sh)
+        float(np.linalg.norm((poses[sh.link] @ sh.T_link_shape)[:3, 3] - centre)) + shape_bound(sh)
         for sh in hand.shapes
         if sh.link in palm
     )

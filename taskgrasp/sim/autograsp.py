@@ -114,15 +114,19 @@ class Chain:
 
 
 # ---------------------------------------------------------------------------- geometry bounds
-def _shape_reach(shape) -> float:
-    c = float(np.linalg.norm(np.asarray(shape.T_link_shape)[:3, 3]))
+def shape_bound(shape) -> float:
+    """Distance from a collision shape's centre that bounds all of its points (m)."""
     if shape.kind == "capsule":
-        return c + shape.size[0] + shape.size[1] / 2
+        return shape.size[0] + shape.size[1] / 2
     if shape.kind == "cylinder":
-        return c + float(np.hypot(shape.size[0], shape.size[1] / 2))
+        return float(np.hypot(shape.size[0], shape.size[1] / 2))
     if shape.kind == "box":
-        return c + float(np.linalg.norm(shape.size)) / 2
-    return c + float(shape.size[0])
+        return float(np.linalg.norm(shape.size)) / 2
+    return float(shape.size[0])
+
+
+def _shape_reach(shape) -> float:
+    return float(np.linalg.norm(np.asarray(shape.T_link_shape)[:3, 3])) + shape_bound(shape)
 
 
 def _chain_geometry(model, joint_names: list, tip_link: str):

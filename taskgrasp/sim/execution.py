@@ -86,6 +86,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .demonstration import _quat_to_R
 from .execution_types import (
     EXECUTION_FAILURES,
     GRAVITY,
@@ -164,18 +165,6 @@ def closing_directions(hand) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------- helpers
-def _quat_R(q) -> np.ndarray:
-    """Rotation matrix of a scalar-last unit quaternion (numpy; scipy's is slow per call)."""
-    x, y, z, w = q
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
 def _R_quat(R) -> list:
     """Scalar-last quaternion of a rotation matrix (Shepperd's method)."""
     t = R[0, 0] + R[1, 1] + R[2, 2]
@@ -194,7 +183,7 @@ def _R_quat(R) -> list:
 
 def _T(pos, quat) -> np.ndarray:
     T = np.eye(4)
-    T[:3, :3] = _quat_R(quat)
+    T[:3, :3] = _quat_to_R(quat)
     T[:3, 3] = pos
     return T
 
@@ -592,7 +581,7 @@ class Executor:
                     T_cmd = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
                 w = disturbance.wrench[i]
                 pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
-                R_o = _quat_R(quat_o)
+                R_o = _quat_to_R(quat_o)
                 pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o),
                                       pb.WORLD_FRAME, physicsClientId=cid)  # fmt: skip
                 pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,

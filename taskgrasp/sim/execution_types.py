@@ -284,24 +284,12 @@ def task_disturbance(
     replayed; without, the wrist holds still and the contact wrench plus the inertial part of
     the non-contact wrench is replayed (gravity is never replayed: it is simulated).
     """
-    import pyarrow.compute as pc
-
     from taskgrasp.models.objects import get_object
-    from taskgrasp.tasks.tms import tms_poses
+    from taskgrasp.tasks.tms import tms_poses, trial_rows
     from taskgrasp.tasks.twc import twc_arrays
 
     def rows(t):
-        m = pc.and_(
-            pc.and_(pc.equal(t["task"], task), pc.equal(t["demonstrator"], demonstrator)),
-            pc.equal(t["trial"], trial),
-        )
-        out = t.filter(m)
-        if out.num_rows == 0:
-            raise KeyError(
-                f"no rows for task {task!r}, demonstrator {demonstrator!r}, trial {trial}; "
-                "expected a trial of the twc/tms datasets (taskgrasp datasets build twc tms)."
-            )
-        return out.sort_by("step")
+        return trial_rows(t, task, demonstrator, trial)
 
     w_rows, m_rows = rows(twc), rows(tms)
     if w_rows.num_rows != m_rows.num_rows:
@@ -324,21 +312,13 @@ def task_disturbance(
 def performed_task(tms, task: str, demonstrator: str, trial: int) -> TaskDisturbance:
     """One recorded trial *performed* in its environment (``conf/task/<task>.yaml``): the
     wrist follows the TMS poses in the task frame, no wrench is replayed (zeros)."""
-    import pyarrow.compute as pc
-
     from taskgrasp.models.objects import get_object
     from taskgrasp.tasks.spec import load_task
-    from taskgrasp.tasks.tms import tms_poses
+    from taskgrasp.tasks.tms import tms_poses, trial_rows
     from taskgrasp.tasks.trajectories import tool_points
 
     spec = load_task(task)
-    m = pc.and_(
-        pc.and_(pc.equal(tms["task"], task), pc.equal(tms["demonstrator"], demonstrator)),
-        pc.equal(tms["trial"], trial),
-    )
-    rows = tms.filter(m).sort_by("step")
-    if rows.num_rows == 0:
-        raise KeyError(f"no tms rows for task {task!r}, demonstrator {demonstrator!r}, {trial}")
+    rows = trial_rows(tms, task, demonstrator, trial)
     env_params = dict(spec.env_params)
     if spec.environment == "socket":  # as taskgrasp.tasks.demos.run_trial sets the thread
         end = spec.params.get("end", "x-")

@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 
 from .twc import _vec
 
-__all__ = ["task_motion", "tms_poses", "tms_table"]
+__all__ = ["task_motion", "tms_poses", "tms_table", "trial_rows"]
 
 
 def tms_table(records, tools: dict[str, str]) -> pa.Table:
@@ -68,32 +68,36 @@ def tms_poses(table: pa.Table) -> np.ndarray:
     return T
 
 
+def trial_rows(table: pa.Table, task: str, demonstrator: str, trial: int) -> pa.Table:
+    """The rows of one trial of a twc or tms table, in step order (KeyError if none)."""
+    import pyarrow.compute as pc
+
+    m = pc.and_(
+        pc.and_(pc.equal(table["task"], task), pc.equal(table["demonstrator"], demonstrator)),
+        pc.equal(table["trial"], trial),
+    )
+    out = table.filter(m)
+    if out.num_rows == 0:
+        raise KeyError(
+            f"no rows for task {task!r}, demonstrator {demonstrator!r}, trial {trial}; expected "
+            "a trial of the twc/tms datasets (taskgrasp datasets build twc tms)."
+        )
+    return out.sort_by("step")
+
+
 def task_motion(tms: pa.Table, twc: pa.Table, task: str, demonstrator: str, trial: int):
     """One trial as a :class:`taskgrasp.kinematics.builtin_motions.TaskMotion` (the input of
     the motion-effort experiment): poses from ``tms``, the contact wrench from ``twc`` (tool
     frame, about the COM, gravity excluded: the tool's weight enters the dynamics as payload),
     the tool's library mass. ``source = "simulated"``.
     """
-    import pyarrow.compute as pc
-
     from taskgrasp.kinematics.builtin_motions import TaskMotion
     from taskgrasp.models.objects import get_object
 
     from .twc import twc_arrays
 
-    def rows(t):
-        m = pc.and_(
-            pc.and_(pc.equal(t["task"], task), pc.equal(t["demonstrator"], demonstrator)),
-            pc.equal(t["trial"], trial),
-        )
-        out = t.filter(m)
-        if out.num_rows == 0:
-            raise KeyError(
-                f"no rows for task {task!r}, demonstrator {demonstrator!r}, trial {trial}"
-            )
-        return out.sort_by("step")
-
-    m_rows, w_rows = rows(tms), rows(twc)
+    m_rows = trial_rows(tms, task, demonstrator, trial)
+    w_rows = trial_rows(twc, task, demonstrator, trial)
     if m_rows.num_rows != w_rows.num_rows:
         raise ValueError(
             f"{task}/{demonstrator}/{trial}: tms has {m_rows.num_rows} rows, twc "
