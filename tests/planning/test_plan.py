@@ -7,6 +7,7 @@ import pytest
 
 from taskgrasp.cli import main
 from taskgrasp.data.store import DatasetStore
+from taskgrasp.models.objects import get_object
 from taskgrasp.planning import PlanningInputError, plan
 from taskgrasp.planning.dataset import save_grasps
 from taskgrasp.planning.evaluate import Evaluation, TaskWrenches
@@ -119,3 +120,42 @@ def test_plan_command_prints_renders_and_saves(store, tmp_path, capsys):
     assert (tmp_path / "grasp_0.png").stat().st_size > 1000
     assert "<html" in (tmp_path / "grasp_0.html").read_text()[:500].lower()
     assert "saved grasps@" in out
+
+
+@pytest.fixture(scope="module")
+def task_store(tmp_path_factory):
+    """A store with a one-trial simulated twc of the mouse task (the recipe's version)."""
+    from taskgrasp.data.manifest import Provenance
+    from taskgrasp.planning.inputs import default_ref
+    from taskgrasp.tasks.datasets import twc_dataset
+
+    store = DatasetStore(tmp_path_factory.mktemp("task_store"))
+    params = {"tasks": ["mouse_sliding"], "demonstrators": 1, "trials": 1}
+    table = twc_dataset(params, np.random.default_rng(0))
+    version = default_ref("twc").split("@")[1]
+    prov = Provenance("simulated_twc", "simulated", config=params, seed=0)
+    store.write("twc", version, table, kind="twc", provenance=prov)
+    return store
+
+
+def test_plan_with_a_task_scores_coverage_and_names_bad_tasks(task_store, capsys):
+    from taskgrasp.wrench import coverage_curve
+
+    r = plan("computer_mouse", "barrett", "mouse_sliding", "precision", max_labels=3,
+             store=task_store)  # fmt: skip
+    assert r.rank == "coverage" and r.grasps
+    g = r.grasps[0]
+    gws = g.contacts.wrench_space(get_object_length("computer_mouse"), mu=0.9, m=8,
+                                  check_inward=False)  # fmt: skip
+    assert g.coverage == pytest.approx(
+        coverage_curve(gws, r.task_wrenches.wrenches)(r.task_wrenches.k0)
+    )
+    covs = [x.coverage for x in r.grasps]
+    assert covs == sorted(covs, reverse=True)
+    with pytest.raises(PlanningInputError, match="demonstrated with 'computer_mouse'"):
+        plan("mug", task="mouse_sliding", store=task_store)
+    code = main(["--root", str(task_store.root), "plan", "object=mug", "task=pour"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "task 'pour' is unknown" in err and "mouse_sliding" in err
+
