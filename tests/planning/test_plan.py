@@ -145,11 +145,10 @@ def test_plan_with_a_task_scores_coverage_and_names_bad_tasks(task_store, capsys
              store=task_store)  # fmt: skip
     assert r.rank == "coverage" and r.grasps
     g = r.grasps[0]
-    gws = g.contacts.wrench_space(get_object_length("computer_mouse"), mu=0.9, m=8,
-                                  check_inward=False)  # fmt: skip
-    assert g.coverage == pytest.approx(
-        coverage_curve(gws, r.task_wrenches.wrenches)(r.task_wrenches.k0)
-    )
+    length = get_object("computer_mouse").characteristic_length
+    gws = g.contacts.wrench_space(length, mu=0.9, m=8, check_inward=False)
+    task = r.task_wrenches
+    assert g.coverage == pytest.approx(coverage_curve(gws, task.wrenches)(task.k0))
     covs = [x.coverage for x in r.grasps]
     assert covs == sorted(covs, reverse=True)
     with pytest.raises(PlanningInputError, match="demonstrated with 'computer_mouse'"):
@@ -158,4 +157,3 @@ def test_plan_with_a_task_scores_coverage_and_names_bad_tasks(task_store, capsys
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1
     assert "task 'pour' is unknown" in err and "mouse_sliding" in err
-
