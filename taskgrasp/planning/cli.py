@@ -88,19 +88,24 @@ def cmd_plan(args) -> int:
         print("no force-closure grasp found; rejections:", dict(result.rejections()))
         return 1
     print(tabulate(table, headers="keys", floatfmt=".3f", showindex=False))
-    stamp = datetime.now().strftime("%Y-%m-%d_%H-%M-%S")
-    out = Path(extra["out"] or paths.project_root() / "outputs" / "plan"
-               / f"{result.object}_{kw.get('hand', 'barrett')}_{stamp}")  # fmt: skip
-    out.mkdir(parents=True, exist_ok=True)
-    hand, obj = HANDS[kw.get("hand", "barrett")](), get_object(result.object)
-    for g in result.grasps[: int(extra["render"])]:
-        title = f"#{g.rank} epsilon {g.epsilon:.3f}"
-        if g.coverage == g.coverage:  # a task was given (coverage is not NaN)
-            title += f", Q(k0) {g.coverage:.2f}"
-        fig = plot_grasp(g, hand, obj, title=title, note="simulated grasp (taskgrasp plan)")
-        fig.savefig(out / f"grasp_{g.rank}.png", dpi=110)
-        write_grasp_html(g, hand, obj, out / f"grasp_{g.rank}.html")
-    print(f"renders: {out} (PNG + interactive HTML)")
+    if result.rank == "serial" and not result.grasps[0].effort >= 0:
+        print(f"serial selection: no grasp with Q >= {kw.get('threshold', 0.9)} is reachable by "
+              "the arm; the grasps are listed by coverage")  # fmt: skip
+    n_render = int(extra["render"])
+    if n_render > 0:
+        stamp = datetime.now().strftime("%Y-%m-%d_%H-%M-%S")
+        out = Path(extra["out"] or paths.project_root() / "outputs" / "plan"
+                   / f"{result.object}_{kw.get('hand', 'barrett')}_{stamp}")  # fmt: skip
+        out.mkdir(parents=True, exist_ok=True)
+        hand, obj = HANDS[kw.get("hand", "barrett")](), get_object(result.object)
+        for g in result.grasps[:n_render]:
+            title = f"#{g.rank} epsilon {g.epsilon:.3f}"
+            if g.coverage == g.coverage:  # a task was given (coverage is not NaN)
+                title += f", Q(k0) {g.coverage:.2f}"
+            fig = plot_grasp(g, hand, obj, title=title, note="simulated grasp (taskgrasp plan)")
+            fig.savefig(out / f"grasp_{g.rank}.png", dpi=110)
+            write_grasp_html(g, hand, obj, out / f"grasp_{g.rank}.html")
+        print(f"renders: {out} (PNG + interactive HTML)")
     if extra["save"]:
         manifest = save_grasps(store, result)
         print(f"saved {manifest.ref} ({manifest.num_rows} grasps)")
