@@ -58,4 +58,12 @@ def save_grasps(store, results, *, name: str = "grasps", code_commit: str | None
         code_commit=code_commit or paths.code_commit(),
         licence="MIT",
     )
-    return store.write(name, version, grasps_table(results), kind="grasps", provenance=provenance)
+    card = paths.project_root() / "datasets" / "grasps" / "README.md"
+    return store.write(
+        name,
+        version,
+        grasps_table(results),
+        kind="grasps",
+        provenance=provenance,
+        card=card.read_text(encoding="utf-8") if card.is_file() else None,
+    )
