@@ -20,14 +20,14 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
 from experiments._tracking import tracked_run
-from taskgrasp.sim.execution import ExecutionParams
-from taskgrasp.sim.execution_render import (
+from taskgrasp.execution.executor import ExecutionParams
+from taskgrasp.execution.render import (
     pick_traces,
     plot_frame_strip,
     plot_slip_traces,
     plot_success_bars,
 )
-from taskgrasp.sim.execution_runs import TABLE5, TABLE5_OVERALL, lift_job, run_jobs
+from taskgrasp.execution.runs import TABLE5, TABLE5_OVERALL, lift_job, run_jobs
 
 
 def _summary(trials: pd.DataFrame, plans: pd.DataFrame) -> pd.DataFrame:

@@ -9,7 +9,7 @@ the best by epsilon (epsilon-based) are each executed ``trials`` times: closed o
 free space with seeded pose errors (mean 1 cm, 3 deg), lifted, then one recorded
 demonstration of the task (in recorded order, cycled) is replayed: the wrist follows its
 motion (TMS) and its contact wrench (TWC) acts at the tool's COM (gravity and inertia come
-from the simulation, see taskgrasp.sim.execution). ``mode=environment`` instead performs the
+from the simulation, see taskgrasp.execution.executor). ``mode=environment`` instead performs the
 recorded motion in the task's environment (table, strip, socket thread) with a 40 N compliant
 wrist and no replay (experimental: see the report). SIMULATED; the dissertation's numbers are
 from its real robot.
@@ -27,14 +27,14 @@ from omegaconf import DictConfig, OmegaConf
 from experiments._tracking import tracked_run
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
-from taskgrasp.sim.execution import ExecutionParams, performed_task, task_disturbance
-from taskgrasp.sim.execution_render import (
+from taskgrasp.execution.executor import ExecutionParams, performed_task, task_disturbance
+from taskgrasp.execution.render import (
     pick_traces,
     plot_frame_strip,
     plot_slip_traces,
     plot_success_bars,
 )
-from taskgrasp.sim.execution_runs import TABLE1, run_jobs, task_job
+from taskgrasp.execution.runs import TABLE1, run_jobs, task_job
 
 PLANNINGS = ("task-based", "epsilon-based")
 

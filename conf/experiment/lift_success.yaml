@@ -29,12 +29,12 @@ planning:            # keywords of taskgrasp.planning.plan
   planner: thumb_refine
   max_labels: 30     # null = every thumb label (slower)
   top_n: 100        # the first of these whose hand clears the table is executed
-perturbation:        # taskgrasp.sim.execution.Perturbation (means: 1 cm, 3 deg, as 6.4.3)
+perturbation:        # taskgrasp.execution.executor.Perturbation (means: 1 cm, 3 deg, as 6.4.3)
   position: 0.01
   angle_deg: 3.0
   friction_scale: [1.0, 1.0]
   mass_scale: [1.0, 1.0]
-params:              # taskgrasp.sim.execution.ExecutionParams overrides
+params:              # taskgrasp.execution.executor.ExecutionParams overrides
   friction: 0.6
   hold_time: 1.5
 render:

@@ -28,12 +28,12 @@ planning:            # keywords of taskgrasp.planning.plan
   planner: thumb_refine
   max_labels: 8      # null = every thumb label (slower)
   top_n: 5
-perturbation:        # taskgrasp.sim.execution.Perturbation (means: 1 cm, 3 deg)
+perturbation:        # taskgrasp.execution.executor.Perturbation (means: 1 cm, 3 deg)
   position: 0.01
   angle_deg: 3.0
   friction_scale: [1.0, 1.0]
   mass_scale: [1.0, 1.0]
-params:              # taskgrasp.sim.execution.ExecutionParams overrides
+params:              # taskgrasp.execution.executor.ExecutionParams overrides
   friction: 0.6
   hold_time: 0.5
 render:

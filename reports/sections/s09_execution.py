@@ -9,7 +9,7 @@ SECTIONS: tuple[Section, ...] = (
         experiment="task_execution",
         title="Table 1: task execution, task-based vs epsilon-based grasps (SIMULATED)",
         text=(
-            "SIMULATED executions in pybullet dynamics with gravity (taskgrasp.sim.execution), "
+            "SIMULATED executions in pybullet dynamics with gravity (taskgrasp.execution.executor), "
             "beside the dissertation's REAL-robot success rates (Barrett hand on a FANUC arm, "
             "10 trials per task; Table 1: mouse sliding 60/40 %, plug insertion 80/70 %, bulb "
             "screwing 70/20 %, overall 70/43.3 %). Per task, one thumb-constrained search of "

@@ -1,6 +1,7 @@
 """Contact simulation: pybullet DIRECT, kinematic autograsp, contacts, renders.
 
-The only package that imports pybullet (DESIGN.md), and only when a function needs it.
+With :mod:`taskgrasp.execution` (dynamics, one layer up) the only packages that import pybullet,
+and only when a function needs it.
 
 - :func:`autograsp` (wrist pose -> closed hand -> :class:`Contacts` in the object frame,
   inward normals), :func:`approach`, :func:`evaluate_candidate` (-> epsilon);

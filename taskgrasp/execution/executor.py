@@ -70,10 +70,10 @@ finger blocked by the object presses at that limit; each joint is its own motor 
 TorqueSwitch is approximated: a stalled proximal joint does not stop the distal one).
 Other hands: the URDF ``effort`` of each joint (N m, or N for prismatic pads).
 
-pybullet is imported only inside :mod:`taskgrasp.sim` (DESIGN.md).
+pybullet is imported only inside :mod:`taskgrasp.sim` and this package (ARCHITECTURE.md).
 
 Inputs and outputs (parameters, uncertainty, recorded tasks, results) live in
-:mod:`~taskgrasp.sim.execution_types` and are re-exported here.
+:mod:`~taskgrasp.execution.types` and are re-exported here.
 """
 
 from __future__ import annotations
@@ -86,8 +86,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .demonstration import _quat_to_R
-from .execution_types import (
+from taskgrasp.models.hands import hand_urdf
+from taskgrasp.sim.autograsp import hand_chains, palm_direction
+from taskgrasp.sim.demonstration import _quat_to_R
+from taskgrasp.sim.environments import build_environment
+
+from .types import (
     EXECUTION_FAILURES,
     GRAVITY,
     ExecutionInputError,
@@ -154,7 +158,6 @@ def closing_directions(hand) -> np.ndarray:
     """(n_joints,) +1 / -1 where a joint closes in the hand's closing rule
     (:data:`~taskgrasp.sim.autograsp.CLOSERS`: the direction of its path from ``s = 0`` to
     ``s = 1`` from the open hand), 0 for joints that do not close (spread, wrist)."""
-    from .autograsp import hand_chains
 
     q0 = hand.upper.copy() if hand.name == "parallel_jaw" else hand.zero()
     out = np.zeros(hand.n_joints)
@@ -244,8 +247,6 @@ class Executor:
         self.pid = os.getpid()
         self._tmp = tempfile.TemporaryDirectory(prefix="taskgrasp-exec-")
         self.cache = Path(self._tmp.name)
-        from taskgrasp.models.hands import hand_urdf
-
         text = hand_urdf(hand, visual=render is not None)
         digest = hashlib.sha1(text.encode()).hexdigest()[:12]
         self.urdf = self.cache / f"{hand.name}-{digest}.urdf"
@@ -294,8 +295,6 @@ class Executor:
             env.append(table)
         self._environment = None
         if environment is not None:
-            from .environments import build_environment
-
             self._environment = build_environment(environment[0], pb, cid, **environment[1])
             env.extend(self._environment.bodies)
         key = obj.name + str(id(obj))
@@ -456,8 +455,6 @@ class Executor:
             )  # fmt: skip
 
         # ---------------------------------------------------------- reach (guarded)
-        from .autograsp import palm_direction
-
         T_plan = T_ww
         # pre-grasps tried in turn: the planned one, the open hand (a robot opens wider when it
         # would hit the object), then pre-shapes part-way to the closed grasp (when the open

@@ -1,4 +1,4 @@
-"""Inputs and outputs of :mod:`taskgrasp.sim.execution`: parameters, uncertainty, recorded
+"""Inputs and outputs of :mod:`taskgrasp.execution.executor`: parameters, uncertainty, recorded
 tasks, results (see that module for the physics and the conventions)."""
 
 from __future__ import annotations
@@ -7,6 +7,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+
+from taskgrasp.models.objects import get_object
+from taskgrasp.tasks.spec import load_task
+from taskgrasp.tasks.tms import tms_poses, trial_rows
+from taskgrasp.tasks.trajectories import tool_points
+from taskgrasp.tasks.twc import twc_arrays
 
 __all__ = [
     "EXECUTION_FAILURES",
@@ -284,9 +290,6 @@ def task_disturbance(
     replayed; without, the wrist holds still and the contact wrench plus the inertial part of
     the non-contact wrench is replayed (gravity is never replayed: it is simulated).
     """
-    from taskgrasp.models.objects import get_object
-    from taskgrasp.tasks.tms import tms_poses, trial_rows
-    from taskgrasp.tasks.twc import twc_arrays
 
     def rows(t):
         return trial_rows(t, task, demonstrator, trial)
@@ -312,10 +315,6 @@ def task_disturbance(
 def performed_task(tms, task: str, demonstrator: str, trial: int) -> TaskDisturbance:
     """One recorded trial *performed* in its environment (``conf/task/<task>.yaml``): the
     wrist follows the TMS poses in the task frame, no wrench is replayed (zeros)."""
-    from taskgrasp.models.objects import get_object
-    from taskgrasp.tasks.spec import load_task
-    from taskgrasp.tasks.tms import tms_poses, trial_rows
-    from taskgrasp.tasks.trajectories import tool_points
 
     spec = load_task(task)
     rows = trial_rows(tms, task, demonstrator, trial)

@@ -18,7 +18,7 @@ from taskgrasp.sim import (
     sample_palm_poses,
     wrist_from_palm,
 )
-from taskgrasp.sim.execution import (
+from taskgrasp.execution.executor import (
     ExecutionInputError,
     ExecutionParams,
     Executor,
@@ -93,7 +93,7 @@ def test_barrett_torque_limits_are_20N_at_the_tip(barrett):
 
 
 def test_closing_directions_follow_the_hands(barrett, jaw):
-    from taskgrasp.sim.execution import closing_directions
+    from taskgrasp.execution.executor import closing_directions
 
     d = closing_directions(barrett)
     for name, v in zip(barrett.joint_names, d, strict=True):
@@ -227,7 +227,7 @@ def test_replayed_twc_never_contains_gravity(cylinder):
 
     from scipy.spatial.transform import Rotation
 
-    from taskgrasp.sim.execution import GRAVITY, task_disturbance
+    from taskgrasp.execution.executor import GRAVITY, task_disturbance
     from taskgrasp.tasks.tms import tms_table
     from taskgrasp.tasks.twc import twc_table
 

@@ -1,7 +1,7 @@
 """Trials of planned grasps executed in dynamics: the units of Tables 1 and 5 (SIMULATED).
 
 A *unit* is one planned grasp executed ``trials`` times, each trial with its own seeded
-:class:`~taskgrasp.sim.execution.Perturbation` draw: a lift-and-hold on a table (Table 5) or a
+:class:`~taskgrasp.execution.executor.Perturbation` draw: a lift-and-hold on a table (Table 5) or a
 recorded task replayed after the lift (Table 1). Units are independent, so they run in worker
 processes (each with its own pybullet clients).
 
@@ -18,6 +18,15 @@ import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from taskgrasp.models.hands import HANDS
+from taskgrasp.models.objects import get_object
+from taskgrasp.planning import plan
+from taskgrasp.planning.evaluate import table_support
+from taskgrasp.planning.plan import PlannedGrasp
+from taskgrasp.planning.select import rank as rank_grasps
+
+from .executor import ExecutionParams, Executor, Perturbation
 
 __all__ = [
     "TABLE1",
@@ -63,7 +72,7 @@ class Unit:
     """One planned grasp and how to execute it.
 
     ``disturbances``: ``None`` for lift trials, else one
-    :class:`~taskgrasp.sim.execution.TaskDisturbance` per trial (cycled).
+    :class:`~taskgrasp.execution.executor.TaskDisturbance` per trial (cycled).
     """
 
     name: str
@@ -97,10 +106,7 @@ def run_unit(unit: Unit) -> UnitResult:
     """Execute ``unit.trials`` trials of ``unit.grasp`` (trial ``i`` draws from a generator
     seeded by ``unit.seed + [i]``). Frames (``unit.frames``) are kept of the first successful
     trial, else of trial 0 (``frames_trial``)."""
-    from taskgrasp.models.hands import HANDS
-    from taskgrasp.models.objects import get_object
 
-    from .execution import ExecutionParams, Executor, Perturbation
 
     t0 = time.perf_counter()
     hand = HANDS[unit.hand]()
@@ -152,7 +158,6 @@ def pick_reachable(hand, obj, grasps, support: str = "table"):
     """``(index, grasp)`` of the first of ``grasps`` whose pre-grasp does not overlap the object
     or the table at the nominal pose (a robot would not try an approach from under the table),
     or ``(None, None)``."""
-    from .execution import Executor
 
     with Executor(hand) as ex:
         for i, g in enumerate(grasps):
@@ -169,9 +174,6 @@ def plan_task_grasps(object_name: str, task: str, *, hand: str = "barrett", gras
     Returns ``{"coverage": [PlannedGrasp-like, ...], "epsilon": [...], "evaluations": n,
     "seconds": s}``, best first.
     """
-    from taskgrasp.planning import plan
-    from taskgrasp.planning.plan import PlannedGrasp
-    from taskgrasp.planning.select import rank as rank_grasps
 
     t0 = time.perf_counter()
     res = plan(object_name, hand, task=task, grasp_type=grasp_type, planner=planner,
@@ -221,10 +223,6 @@ def lift_job(args: dict) -> dict:
     ``seed``, ``perturbation``, ``params``, ``render``, ``frames``. Returns ``{"plan": row,
     "result": UnitResult or None}``.
     """
-    from taskgrasp.models.hands import HANDS
-    from taskgrasp.models.objects import get_object
-    from taskgrasp.planning import plan
-    from taskgrasp.planning.evaluate import table_support
 
     name, gtype = args["object"], args["grasp_type"]
     t0 = time.perf_counter()
