@@ -107,7 +107,6 @@ def run_unit(unit: Unit) -> UnitResult:
     seeded by ``unit.seed + [i]``). Frames (``unit.frames``) are kept of the first successful
     trial, else of trial 0 (``frames_trial``)."""
 
-
     t0 = time.perf_counter()
     hand = HANDS[unit.hand]()
     obj = get_object(unit.object)

@@ -9,15 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from taskgrasp.models.hands import HANDS
-from taskgrasp.models.objects import get_object
-from taskgrasp.sim import (
-    approach,
-    autograsp,
-    evaluate_candidate,
-    sample_palm_poses,
-    wrist_from_palm,
-)
 from taskgrasp.execution.executor import (
     ExecutionInputError,
     ExecutionParams,
@@ -26,6 +17,15 @@ from taskgrasp.execution.executor import (
     PerturbationDraw,
     TaskDisturbance,
     joint_torque_limits,
+)
+from taskgrasp.models.hands import HANDS
+from taskgrasp.models.objects import get_object
+from taskgrasp.sim import (
+    approach,
+    autograsp,
+    evaluate_candidate,
+    sample_palm_poses,
+    wrist_from_palm,
 )
 
 
