@@ -147,8 +147,8 @@ def _grid_chunk(args) -> list[Evaluation]:
     """Worker: stage 1 of the grid for some labels (a fresh process, its own pybullet)."""
     from taskgrasp.models.hands import HANDS
 
-    hand_key, obj, grasp_type, task, labels, grid, ids, both, sphere, support = args
-    ev = Evaluator(HANDS[hand_key](), obj, grasp_type, task, support=support)
+    hand_key, obj, grasp_type, task, labels, grid, ids, both, sphere, support, mu, m = args
+    ev = Evaluator(HANDS[hand_key](), obj, grasp_type, task, support=support, mu=mu, m=m)
     return grid_search(ev, labels, grid, label_ids=ids, both_directions=both,
                        search_spread=sphere, stage1_only=True)  # fmt: skip
 
@@ -158,8 +158,8 @@ def _parallel_grid(ev, labels, grid, ids, both, sphere, n_jobs, bar) -> list[Eva
 
     hand_key = _HAND_KEYS[ev.hand.name]
     chunks = [ids[i : i + 4] for i in range(0, len(ids), 4)]
-    args = [(hand_key, ev.obj, ev.grasp_type, ev.task, labels, grid, c, both, sphere, ev.support)
-            for c in chunks]  # fmt: skip
+    args = [(hand_key, ev.obj, ev.grasp_type, ev.task, labels, grid, c, both, sphere, ev.support,
+             ev.mu, ev.m) for c in chunks]  # fmt: skip
     out = []
     with ProcessPoolExecutor(n_jobs, mp_context=mp.get_context("spawn")) as pool:
         for chunk in pool.map(_grid_chunk, args):
@@ -213,6 +213,8 @@ def plan(
     tms_ref: str | None = None,
     labels_ref: str | None = None,
     support: tuple | None = None,
+    mu: float = 0.9,
+    m: int = 8,
     obj=None,
     progress: bool = False,
 ) -> PlanResult:
@@ -268,6 +270,9 @@ def plan(
         A table under the object (object frame, see
         :func:`taskgrasp.planning.evaluate.table_support`): candidates reaching below it are
         rejected.
+    mu, m : float, int
+        Friction coefficient and friction-pyramid edges of the grasp wrench space (6.4.2:
+        0.9 and 8); an execution should use the same ``mu``.
     obj : ObjectModel, optional
         Use this model instead of the library's (e.g. a scaled object); ``object`` names it.
     progress : bool
@@ -308,7 +313,7 @@ def plan(
         else None
     )
     ev = Evaluator(model, obj, None if planner == "graspit_sa" else robot_type, wrenches,
-                   support=support)  # fmt: skip
+                   support=support, mu=mu, m=m)  # fmt: skip
     if grid is None:
         grid = SearchGrid() if hand == "barrett" else SearchGrid(flexion=(0.0, 2.0),
                                                                  flexion_step=0.1,
@@ -368,7 +373,7 @@ def plan(
                   rank=rank, top_n=top_n, seed=seed, max_labels=max_labels,
                   both_directions=both_directions, budget=budget, arm=arm,
                   effort_top=effort_top, weight=weight, threshold=threshold,
-                  twc_samples=twc_samples, f_max=f_max, grid=grid.__dict__,
+                  twc_samples=twc_samples, f_max=f_max, mu=mu, m=m, grid=grid.__dict__,
                   twc_ref=twc_ref, tms_ref=tms_ref, labels_ref=labels_ref,
                   support=None if ev.support is None
                   else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip
