@@ -129,12 +129,20 @@ def _pb():
 
 
 # ---------------------------------------------------------------------------- hand limits
-def joint_torque_limits(hand) -> np.ndarray:
-    """(n_joints,) motor torque (N m) or force (N) limits of ``hand`` (module docstring)."""
-    f_max = hand.extra.get("f_max") if hand.extra else None
+def joint_torque_limits(hand, tip_force: float | None = None) -> np.ndarray:
+    """(n_joints,) motor torque (N m) or force (N) limits of ``hand`` (module docstring).
+
+    ``tip_force`` (N) is the largest force each fingertip may exert (a force budget); default
+    the hand's ``f_max`` (Barrett 20 N). Hands without ``f_max`` use their URDF efforts, scaled
+    by ``tip_force / 20 N`` when a budget is given.
+    """
+    f_hand = hand.extra.get("f_max") if hand.extra else None
     eff = np.array([j.effort for j in hand.movable_joints], float)
-    if f_max is None:
-        return eff
+    if tip_force is not None and not (np.isfinite(tip_force) and tip_force > 0):
+        raise ExecutionInputError(f"tip_force must be a positive force in N; found {tip_force!r}.")
+    if f_hand is None:
+        return eff if tip_force is None else eff * (float(tip_force) / 20.0)
+    f_max = float(f_hand if tip_force is None else tip_force)
     q0 = hand.zero()
     poses = hand.fk(q0)
     out = eff.copy()
@@ -251,7 +259,7 @@ class Executor:
         digest = hashlib.sha1(text.encode()).hexdigest()[:12]
         self.urdf = self.cache / f"{hand.name}-{digest}.urdf"
         self.urdf.write_text(text, encoding="utf-8")
-        self.tau_max = joint_torque_limits(hand)
+        self.tau_max = joint_torque_limits(hand, self.params.tip_force)
         self._obj_files: dict = {}
 
     # -------------------------------------------------------------- lifecycle

@@ -83,6 +83,12 @@ class ExecutionParams:
         Hand-environment normal force (N) that counts as a collision during the task.
     wrist_max_force : float
         Force limit of the wrist constraint, N.
+    tip_force : float or None
+        Force budget: the largest force each fingertip's motors can exert, N (joint torque
+        limits = this force times the joint's lever to its fingertip). ``None`` = the hand's
+        own limit (Barrett ``f_max`` = 20 N). Setting it to ``k / n_fingers`` makes the
+        fingers' total force match the scale ``k`` at which task coverage ``Q(G, k)`` is
+        computed.
     task_wrist_force : float
         Its limit while performing a task in an environment, N (the demonstrator's hand-force
         limit of :class:`~taskgrasp.sim.demonstration.ControllerGains`): a compliant arm.
@@ -114,6 +120,7 @@ class ExecutionParams:
     block_tol: float = 0.02
     collision_force: float = 5.0
     wrist_max_force: float = 500.0
+    tip_force: float | None = None
     task_wrist_force: float = 40.0
     record_hz: float = 50.0
     task_clearance: float = 0.0

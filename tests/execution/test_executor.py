@@ -90,6 +90,10 @@ def test_barrett_torque_limits_are_20N_at_the_tip(barrett):
     i_p, i_d = barrett.joint_index("f3_proximal"), barrett.joint_index("f3_distal")
     assert tau[i_p] == pytest.approx(20.0 * np.linalg.norm(tip), rel=1e-6)
     assert tau[i_d] == pytest.approx(20.0 * np.hypot(a3, d3), rel=1e-6)
+    # a force budget of 5 N per fingertip: the same levers, a quarter of the torques
+    assert joint_torque_limits(barrett, tip_force=5.0) == pytest.approx(tau / 4.0, rel=1e-12)
+    with pytest.raises(ExecutionInputError, match="tip_force"):
+        joint_torque_limits(barrett, tip_force=0.0)
 
 
 def test_closing_directions_follow_the_hands(barrett, jaw):
