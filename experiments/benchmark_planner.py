@@ -59,11 +59,13 @@ def fibonacci_sphere(n: int) -> np.ndarray:
 def weight_task(obj, f_max: float, n: int, g: float):
     """The tool's weight in any orientation as a :class:`TaskWrenches` (object frame, COM)."""
     from taskgrasp.planning import TaskWrenches
-    from taskgrasp.wrench import k0
 
     w = np.zeros((n, 6))
     w[:, :3] = obj.mass * g * fibonacci_sphere(n)
-    return TaskWrenches(f"{obj.name}_weight_any_orientation", w, float(k0(w, f_max)), "synthetic")
+    name = f"{obj.name}_weight_any_orientation"
+    return TaskWrenches.from_twc(
+        name, w, obj.characteristic_length, f_max=f_max, source="synthetic"
+    )
 
 
 def add_coverage(evaluations, obj, task, *, mu: float = 0.9, m: int = 8) -> float:
@@ -74,7 +76,7 @@ def add_coverage(evaluations, obj, task, *, mu: float = 0.9, m: int = 8) -> floa
     for e in evaluations:
         if e.scored:
             gws = e.contacts.wrench_space(obj.characteristic_length, mu=mu, m=m, check_inward=False)
-            e.coverage = float(coverage_curve(gws, task.wrenches)(task.k0))
+            e.coverage = float(coverage_curve(gws, task.required)(task.k0))
     return time.perf_counter() - t0
 
 

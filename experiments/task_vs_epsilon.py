@@ -51,8 +51,9 @@ def best_pair(good) -> tuple[int, int]:
 
 
 def grasp_coverage(evaluation, obj, wrenches: np.ndarray, k0: float):
-    """``(CoverageCurve, covered (L,) bool)`` of one grasp: Q(k) and which task wrenches are in
-    ``k0`` x its GWS (mu = 0.9, 8 edges, as the planner scores)."""
+    """``(CoverageCurve, covered (L,) bool)`` of one grasp: Q(k) and which of the wrenches it
+    must supply (``TaskWrenches.required``, the negated TWC) are in ``k0`` x its GWS (mu = 0.9,
+    8 edges, as the planner scores)."""
     from taskgrasp.wrench import coverage_curve
 
     gws = evaluation.contacts.wrench_space(
@@ -309,7 +310,7 @@ def _compare(cfg, store, manifest, source):
         i_q, i_e = best_pair(good)
         curves, covers = {}, {}
         for which, i in (("Q-best", i_q), ("epsilon-best", i_e)):
-            curve, covered = grasp_coverage(good[i], obj, tw.wrenches, tw.k0)
+            curve, covered = grasp_coverage(good[i], obj, tw.required, tw.k0)
             curves[which], covers[which] = curve, covered
             rows.append(
                 _row(
@@ -331,7 +332,7 @@ def _compare(cfg, store, manifest, source):
         panels[task] = dict(
             curves=curves,
             covered=covers,
-            wrenches=tw.wrenches,
+            wrenches=tw.required,
             k0=tw.k0,
             k_pub=cfg.dissertation.k.get(task),
             eps={w: good[i].epsilon for w, i in (("Q-best", i_q), ("epsilon-best", i_e))},

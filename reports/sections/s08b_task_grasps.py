@@ -23,7 +23,11 @@ SECTIONS: tuple[Section, ...] = (
             "criteria pick the same candidate. When Q saturates at 1 for many candidates (weak "
             "tasks, small k0), the coverage ranking falls back to epsilon as its tie-break and "
             "the two picks coincide (a smaller k_min would be a task-aware tie-break). The panels "
-            "show the task forces inside (blue) and outside (red) k0 x GWS. Part 2 (Fig. 28): "
+            "show the forces the grasp must supply inside (blue) and outside (red) k0 x GWS. "
+            "Sign: a TWC row is the wrench the environment applies to the tool; Q tests its "
+            "negative, the wrench the grasp must supply (dissertation 3.2; before issue #13 the "
+            "planner tested the rows unchanged, which favoured grasps resisting the opposite "
+            "task). Part 2 (Fig. 28): "
             "a few force-closure grasps spanning the coverage range get the motion effort Q_e "
             "(eq. 5.3) of the task's first simulated demonstration on the PUMA 560 (published "
             "inertials); the serial selection (coverage >= threshold -> reachable -> least Q_e) "
@@ -53,7 +57,7 @@ SECTIONS: tuple[Section, ...] = (
             ),
             (
                 "figures/force_coverage.png",
-                "Task forces covered / not covered at k0 by each "
+                "Forces the grasp must supply (-TWC) covered / not covered at k0 by each "
                 "pick (Figs. 19-21, 23 style; SIMULATED)",
             ),
             (

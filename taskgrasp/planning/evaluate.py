@@ -6,7 +6,8 @@ collision costs an evaluation too), so their budgets compare directly.
 
 Scores of a closed grasp (dissertation chapter 4): the L1 epsilon and the volume of its grasp
 wrench space (mu = 0.9, 8-edge pyramids, 6.4.2), and when a task wrench cluster is given the
-task coverage ``Q(G, k0)`` (eq. 4.9) at ``k0 = min(max ||f_task||, f_max)`` (eq. 4.10).
+task coverage ``Q(G, k0)`` (eq. 4.9) at ``k0 = min(max ||f_task||, f_max)`` (eq. 4.10) of the
+wrenches the grasp must supply: the **negated** TWC rows (:class:`TaskWrenches`).
 
 Grasp-type constraints (dissertation Table 3): power types need a palm contact, precision
 types (and the lateral pinch) forbid one; a candidate of the wrong type is rejected with the
@@ -22,10 +23,20 @@ import numpy as np
 from taskgrasp.recognition.type_mapping import BARRETT_TYPES
 from taskgrasp.sim.autograsp import autograsp
 from taskgrasp.sim.contacts import Contacts
+from taskgrasp.wrench import DegenerateGraspError, coverage_curve
+from taskgrasp.wrench import k0 as choose_k0
 
 from .thumb import PlanningInputError
 
-__all__ = ["REJECTIONS", "Evaluation", "Evaluator", "TaskWrenches", "lowest_point", "table_support"]
+__all__ = [
+    "REJECTIONS",
+    "Evaluation",
+    "Evaluator",
+    "TaskWrenches",
+    "lowest_point",
+    "score_contacts",
+    "table_support",
+]
 
 
 def _shape_lowest(shape, T_object_shape: np.ndarray, n: np.ndarray) -> float:
@@ -71,34 +82,44 @@ REJECTIONS = (
 
 @dataclass(frozen=True, eq=False)
 class TaskWrenches:
-    """A task wrench cluster ready for coverage: object frame, torque / characteristic length.
+    """The wrenches a grasp must supply for a task, ready for coverage.
+
+    A task wrench cluster (TWC) row is the wrench the environment (with gravity and inertia)
+    applies **to the tool**; to hold the tool on its course the grasp must apply the
+    **opposite** wrench (dissertation 3.2: "the GWS should be able to apply the opposite force
+    to resist the disturbance"). This is the one place where that negation happens: build one
+    with :meth:`from_twc` from raw TWC rows; every coverage score, ranking and figure of the
+    planner uses :attr:`required`.
 
     Attributes
     ----------
     task : str
-    wrenches : (L, 6) array
-        ``[f (N), t / char_length (N)]`` about the object's COM, object (tool) frame.
+    required : (L, 6) array
+        ``-[f (N), t / char_length (N)]``: the negated TWC rows, object (tool) frame, torque
+        about the object's COM divided by the characteristic length.
     k0 : float
-        N, ``min(max ||f||, f_max)`` (eq. 4.10).
+        N, ``min(max ||f||, f_max)`` (eq. 4.10; the sign does not change it).
     source : str
         Data source of the cluster (``simulated`` / ``recorded`` / ``synthetic``).
     """
 
     task: str
-    wrenches: np.ndarray
+    required: np.ndarray
     k0: float
     source: str = "simulated"
 
     @classmethod
-    def from_twc(cls, task: str, wrench, char_length: float, *, f_max: float, source: str):
-        """From raw TWC rows ``(L, 6)`` in N and N m (tool frame, about the COM)."""
-        from taskgrasp.wrench import k0
-
-        w = np.array(wrench, dtype=float)
+    def from_twc(cls, task: str, twc, char_length: float, *, f_max: float, source: str):
+        """From raw TWC rows: the environment's wrenches on the tool, ``(L, 6)`` in N and N m
+        (tool frame, about the COM). Negates them and divides the torques by
+        ``char_length`` (m)."""
+        w = np.array(twc, dtype=float)
         if w.ndim != 2 or w.shape[1] != 6 or len(w) == 0:
             raise PlanningInputError(f"task {task!r}: expected (L, 6) wrenches; found {w.shape}")
+        if not np.isfinite(w).all():
+            raise PlanningInputError(f"task {task!r}: the task wrenches contain NaN or inf")
         w[:, 3:] /= char_length
-        return cls(task, w, float(k0(w, f_max)), source)
+        return cls(task, -w, float(choose_k0(w, f_max)), source)
 
 
 @dataclass(eq=False)
@@ -220,8 +241,6 @@ class Evaluator:
 
     def __call__(self, T_object_wrist, q_start, **meta) -> Evaluation:
         """Evaluate one candidate (costs one evaluation)."""
-        from taskgrasp.wrench import DegenerateGraspError, coverage_curve
-
         index = self.n_evaluations
         self.n_evaluations += 1
         if self.support is not None and self._below_support(T_object_wrist, q_start):
@@ -242,18 +261,40 @@ class Evaluator:
         out.rejected = self._palm_rule(out.palm_contact)
         if out.rejected is not None:
             return out
-        try:
-            gws = res.contacts.wrench_space(
-                self.obj.characteristic_length, mu=self.mu, m=self.m, check_inward=False
-            )
-        except DegenerateGraspError:
-            out.rejected = "degenerate"
-            return out
-        out.epsilon = float(gws.epsilon)
-        out.volume = float(gws.volume)
-        out.force_closure = bool(gws.force_closure)
-        if self.task is not None:
-            curve = coverage_curve(gws, self.task.wrenches)
-            out.coverage = float(curve(self.task.k0))
-            out.k_min = float(curve.k_min)
+        return score_contacts(out, self.obj.characteristic_length, self.task, mu=self.mu, m=self.m)
+
+
+def score_contacts(out: Evaluation, char_length: float, task: TaskWrenches | None = None, *,
+                   mu: float = 0.9, m: int = 8) -> Evaluation:  # fmt: skip
+    """Score ``out.contacts`` in place: epsilon, volume, force closure and, with a task, the
+    coverage ``Q(G, k0)`` and ``k_min`` of the wrenches the grasp must supply
+    (``task.required``). A degenerate wrench space sets ``rejected = "degenerate"``.
+
+    Parameters
+    ----------
+    out : Evaluation
+        A candidate whose contacts (object frame, inward normals) are to be scored.
+    char_length : float
+        Torque scale of the object, m.
+    task : TaskWrenches, optional
+    mu, m : float, int
+        Friction coefficient and friction-pyramid edges.
+
+    Returns
+    -------
+    Evaluation
+        ``out``.
+    """
+    try:
+        gws = out.contacts.wrench_space(char_length, mu=mu, m=m, check_inward=False)
+    except DegenerateGraspError:
+        out.rejected = "degenerate"
         return out
+    out.epsilon = float(gws.epsilon)
+    out.volume = float(gws.volume)
+    out.force_closure = bool(gws.force_closure)
+    if task is not None:
+        curve = coverage_curve(gws, task.required)
+        out.coverage = float(curve(task.k0))
+        out.k_min = float(curve.k_min)
+    return out

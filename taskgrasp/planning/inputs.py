@@ -87,8 +87,9 @@ def load_task(
     ref: str | None = None,
     tool: str | None = None,
 ) -> TaskWrenches:
-    """The task wrench cluster of ``task`` (twc dataset), down-sampled to ``n`` (seeded),
-    torques divided by the object's characteristic length. ``tool`` (default ``obj.name``) is
+    """The wrenches a grasp must supply for ``task``: its task wrench cluster (twc dataset),
+    down-sampled to ``n`` (seeded), negated and with torques divided by the object's
+    characteristic length (:meth:`TaskWrenches.from_twc`). ``tool`` (default ``obj.name``) is
     the library name the task must have been demonstrated with."""
     import pyarrow.compute as pc
 

@@ -63,8 +63,9 @@ def plot_pair_curves(panels: Mapping[str, dict], *, source_label: str = "simulat
 def plot_force_coverage(
     panels: Mapping[str, dict], *, source_label: str = "simulated", max_points: int = 500
 ) -> Figure:
-    """Task forces (Fx, Fy, Fz) inside (blue dots) / outside (red circles) ``k0`` x GWS of
-    each task's two grasps (Figs. 19-21 and 23 columns 3-4 style)."""
+    """Forces the grasp must supply (Fx, Fy, Fz of ``-TWC``) inside (blue dots) / outside
+    (red circles) ``k0`` x GWS of each task's two grasps (Figs. 19-21 and 23 columns 3-4
+    style)."""
     n = len(panels)
     fig = Figure(figsize=(8.5, 3.7 * n), layout="constrained")
     for i, (task, p) in enumerate(panels.items()):
@@ -92,7 +93,10 @@ def plot_force_coverage(
             q = float(p["curves"][which](p["k0"]))
             ax.set_title(f"{task}: {which}, Q(k0={p['k0']:.3g}) = {q:.3f}", fontsize=9)
             ax.legend(fontsize=7, loc="upper left")
-    fig.suptitle(f"Task forces inside k0 x GWS, object frame ({_tag(source_label)} tasks)")
+    fig.suptitle(
+        "Forces the grasp must supply (-TWC) inside k0 x GWS, object frame "
+        f"({_tag(source_label)} tasks)"
+    )
     return fig
 
 

@@ -10,6 +10,10 @@ is two binary searches for any k. For a force-closure grasp ``hi = inf``: Q is t
 CDF of the gauges, non-decreasing, right-continuous, and equals 1 from ``k_min = max_i lo_i``
 on (eq. 4.7 for the sampled task wrench set). For a grasp that is not force closure Q can fall
 again as k grows (a wrench leaves the scaled hull) and may never reach 1.
+
+Sign: the wrenches given here are the ones the grasp must **supply**. A task wrench cluster
+row (the environment's wrench on the tool) enters negated; the planner does that once, in
+:meth:`taskgrasp.planning.TaskWrenches.from_twc`.
 """
 
 from __future__ import annotations
@@ -19,6 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._validate import scale_k, wrenches6
+
+#: Relative rounding tolerance of a gauge compared with k (a few hundred ulps; far below the
+#: facet-membership tolerance ``MEMBERSHIP_RTOL`` of :meth:`GraspWrenchSpace.contains`).
+GAUGE_RTOL = 1e-12
 
 __all__ = ["CoverageCurve", "coverage_curve"]
 
@@ -68,8 +76,11 @@ class CoverageCurve:
             Fractions in [0, 1], same shape as ``k``.
         """
         ks = scale_k(k)
-        n_in = np.searchsorted(self.lower, ks, side="right")
-        n_out = np.searchsorted(self.upper, ks, side="left")
+        # a wrench whose gauge equals k up to rounding (e.g. a pure normal force with k0 its
+        # magnitude) counts as covered
+        tol = GAUGE_RTOL * ks
+        n_in = np.searchsorted(self.lower, ks + tol, side="right")
+        n_out = np.searchsorted(self.upper, ks - tol, side="left")
         q = (n_in - n_out) / self.n_wrenches
         return float(q) if q.ndim == 0 else q
 
@@ -100,7 +111,8 @@ def coverage_curve(gws, wrenches) -> CoverageCurve:
     gws : GraspWrenchSpace
         Usually the L1 unit GWS (k is then the total normal force in N).
     wrenches : array_like, shape (L, 6)
-        Task wrench samples (TWC), N, object frame, torque / char_length, L >= 1.
+        Wrenches the grasp must supply (the negated TWC rows), N, object frame, torque /
+        char_length, L >= 1.
 
     Returns
     -------

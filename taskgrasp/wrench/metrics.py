@@ -63,7 +63,7 @@ def task_coverage(gws: GraspWrenchSpace, wrenches, k: float) -> float:
     ----------
     gws : GraspWrenchSpace
     wrenches : array_like, shape (L, 6)
-        Task wrench cluster, L >= 1.
+        Wrenches the grasp must supply (the negated task wrench cluster rows), L >= 1.
     k : float
         Scale of the unit GWS (N of total normal force for L1), > 0; e.g. :func:`k0`.
 

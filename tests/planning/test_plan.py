@@ -49,11 +49,15 @@ def test_rankings_order_as_documented():
         rank(g, "best")
 
 
-def test_task_wrenches_scale_torque_and_cap_k0():
+def test_task_wrenches_negate_scale_torque_and_cap_k0():
     w = np.array([[30.0, 0, 0, 0, 0, 0.6], [0, 3.0, 0, 0.3, 0, 0]])
     t = TaskWrenches.from_twc("t", w, 0.1, f_max=20.0, source="simulated")
-    np.testing.assert_allclose(t.wrenches[:, 3:], w[:, 3:] / 0.1)
+    # the grasp must supply the opposite of the environment's wrench on the tool
+    np.testing.assert_allclose(t.required[:, :3], -w[:, :3])
+    np.testing.assert_allclose(t.required[:, 3:], -w[:, 3:] / 0.1)
     assert t.k0 == 20.0  # min(max ||f|| = 30, f_max = 20), eq. 4.10
+    with pytest.raises(PlanningInputError, match="NaN"):
+        TaskWrenches.from_twc("t", [[np.nan] * 6], 0.1, f_max=20.0, source="simulated")
 
 
 def test_plan_returns_ranked_force_closure_grasps(sphere_plan):
@@ -148,7 +152,7 @@ def test_plan_with_a_task_scores_coverage_and_names_bad_tasks(task_store, capsys
     length = get_object("computer_mouse").characteristic_length
     gws = g.contacts.wrench_space(length, mu=0.9, m=8, check_inward=False)
     task = r.task_wrenches
-    assert g.coverage == pytest.approx(coverage_curve(gws, task.wrenches)(task.k0))
+    assert g.coverage == pytest.approx(coverage_curve(gws, task.required)(task.k0))
     covs = [x.coverage for x in r.grasps]
     assert covs == sorted(covs, reverse=True)
     with pytest.raises(PlanningInputError, match="demonstrated with 'computer_mouse'"):

@@ -30,8 +30,8 @@ def test_weight_task_is_the_tools_weight_in_every_direction():
     np.testing.assert_allclose(u.mean(axis=0), 0.0, atol=0.01)  # no preferred direction
     obj = get_object("tote_tool")
     task = weight_task(obj, 20.0, 50, 9.81)
-    np.testing.assert_allclose(np.linalg.norm(task.wrenches[:, :3], axis=1), obj.mass * 9.81)
-    assert not task.wrenches[:, 3:].any()  # gravity acts at the COM: no torque
+    np.testing.assert_allclose(np.linalg.norm(task.required[:, :3], axis=1), obj.mass * 9.81)
+    assert not task.required[:, 3:].any()  # gravity acts at the COM: no torque
     assert task.k0 == pytest.approx(min(obj.mass * 9.81, 20.0))
     assert weight_task(obj, 5.0, 10, 9.81).k0 == 5.0  # the hand's force cap (eq. 4.10)
 
