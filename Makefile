@@ -19,7 +19,10 @@ $(STAMP): pyproject.toml requirements.lock
 
 venv: $(STAMP)
 
+# The layer contract (pyproject.toml [tool.importlinter], ARCHITECTURE.md) first: an upward
+# import between packages fails the run before the tests start.
 test: $(STAMP)
+	$(BIN)/lint-imports
 	$(BIN)/python -m pytest
 
 # The main job on the embedded defaults: build the default datasets (or verify them when

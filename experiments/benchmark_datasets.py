@@ -19,7 +19,8 @@ import pyarrow.parquet as pq
 from omegaconf import DictConfig, OmegaConf
 
 from experiments._tracking import tracked_run
-from taskgrasp.data.recipes import DatasetRecipe, generate_table, recipe_provenance
+from taskgrasp.catalog import check_recipe, generate_table
+from taskgrasp.data.recipes import DatasetRecipe, recipe_provenance
 from taskgrasp.data.store import DatasetStore
 
 
@@ -36,7 +37,7 @@ def _median_seconds(function, repeats: int) -> float:
 def main(cfg: DictConfig) -> None:
     recipe_cfg = OmegaConf.to_container(cfg.dataset, resolve=True)
     recipe_cfg["card"] = None
-    recipe = DatasetRecipe.from_dict(recipe_cfg)
+    recipe = check_recipe(DatasetRecipe.from_dict(recipe_cfg))
     bench = cfg.benchmark
     with tracked_run(cfg) as run, tempfile.TemporaryDirectory() as tmp:
         generate_s, write_s = [], []

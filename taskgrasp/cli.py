@@ -9,13 +9,22 @@ from __future__ import annotations
 import argparse
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import pyarrow as pa
+import pyarrow.compute as pc
 from tabulate import tabulate
 
 from taskgrasp import paths
+from taskgrasp.catalog import build_dataset, load_recipe
 from taskgrasp.data.errors import DatasetError, DatasetExistsError
+from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import DatasetRef
+from taskgrasp.data.store import DatasetStore
+from taskgrasp.planning.cli import add_plan_parser
+from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
+from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
 
 #: Exit codes: 1 = a dataset failed verification or a run failed, 2 = a usage/input error.
 EXIT_FAILED, EXIT_USAGE = 1, 2
@@ -25,9 +34,7 @@ class UsageError(Exception):
     """A mistake in the command line or a config; the message says how to fix it."""
 
 
-def _store(args):
-    from taskgrasp.data.store import DatasetStore
-
+def _store(args) -> DatasetStore:
     return DatasetStore(args.root)
 
 
@@ -63,9 +70,6 @@ def cmd_list(args) -> int:
 
 
 def cmd_show(args) -> int:
-    import pyarrow as pa
-    import pyarrow.compute as pc
-
     store = _store(args)
     manifest = store.manifest(args.ref)
     p = manifest.provenance
@@ -108,40 +112,7 @@ def cmd_verify(args) -> int:
     return 0
 
 
-def load_recipe(name: str, version: str | None, overrides: list[str]):
-    """Compose ``conf/dataset/<name>.yaml`` with dotted ``key=value`` overrides."""
-    from omegaconf import OmegaConf
-    from omegaconf.errors import OmegaConfBaseException
-
-    from taskgrasp.data.recipes import DatasetRecipe
-
-    path = paths.conf_dir() / "dataset" / f"{name}.yaml"
-    if not path.is_file():
-        known = ", ".join(sorted(p.stem for p in path.parent.glob("*.yaml"))) or "none"
-        raise UsageError(f"no recipe {path}; recipes in conf/dataset/: {known}")
-    try:
-        config = OmegaConf.merge(OmegaConf.load(path), OmegaConf.from_dotlist(overrides))
-        data = OmegaConf.to_container(config, resolve=True)
-    except OmegaConfBaseException as err:
-        raise UsageError(f"{path}: {err}".replace("\n", " ")) from None
-    if version is not None:
-        data["version"] = version
-    if data.get("card"):
-        card = Path(data["card"])
-        data["card"] = str(card if card.is_absolute() else paths.project_root() / card)
-        if not Path(data["card"]).is_file():
-            raise UsageError(f"{path}: the dataset card {data['card']} does not exist")
-    try:
-        return DatasetRecipe.from_dict(data)
-    except ValueError as err:
-        raise UsageError(f"{path}: {err}") from None
-
-
 def cmd_build(args) -> int:
-    import time
-
-    from taskgrasp.data.recipes import build_dataset
-
     recipe = load_recipe(args.name, args.version, args.overrides)
     store = _store(args)
     ref = f"{recipe.name}@{recipe.version}"
@@ -181,9 +152,6 @@ def _column_list(text: str | None) -> tuple[str, ...] | tuple[int, ...] | None:
 
 
 def cmd_import_glove(args) -> int:
-    from taskgrasp.data.manifest import Provenance
-    from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
-
     folder = Path(args.dir)
     if not folder.is_dir():
         raise UsageError(f"{folder} is not a folder; give the folder that holds the CSV files")
@@ -273,8 +241,6 @@ def _floats(text: str | None, n: int, what: str) -> tuple[float, ...] | None:
 
 
 def cmd_import_ft(args) -> int:
-    from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
-
     csv = Path(args.csv)
     if not csv.is_file():
         raise UsageError(f"{csv} is not a file; give the F/T sensor CSV to import")
@@ -473,8 +439,6 @@ def build_parser() -> argparse.ArgumentParser:
     ft.add_argument("--licence", help="licence of the recording")
     ft.add_argument("--card", help="Markdown dataset card to store with the version")
     ft.set_defaults(func=cmd_import_ft)
-
-    from taskgrasp.planning.cli import add_plan_parser
 
     add_plan_parser(commands)
 

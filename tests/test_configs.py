@@ -9,6 +9,7 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from taskgrasp import paths
+from taskgrasp.catalog import check_recipe
 from taskgrasp.data.recipes import DatasetRecipe
 
 CONF = paths.conf_dir()
@@ -52,6 +53,6 @@ def test_every_group_option_composes(path):
 @pytest.mark.parametrize("path", sorted((CONF / "dataset").glob("*.yaml")), ids=lambda p: p.stem)
 def test_dataset_recipes_are_valid(path: Path):
     data = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
-    recipe = DatasetRecipe.from_dict(data)
+    recipe = check_recipe(DatasetRecipe.from_dict(data))
     assert recipe.name == path.stem
     assert (paths.project_root() / recipe.card).is_file()

@@ -35,3 +35,7 @@ class DatasetIntegrityError(DatasetError):
     def __init__(self, message: str, path: str):
         super().__init__(message)
         self.path = path
+
+
+class RecipeError(DatasetError):
+    """A dataset recipe (``conf/dataset/<name>.yaml``) is missing, does not parse or is invalid."""

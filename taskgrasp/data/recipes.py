@@ -1,63 +1,31 @@
 """Dataset recipes: a named builder, its parameters and a seed -> a published version.
 
-A recipe is plain data (its YAML lives in ``conf/dataset/``); :data:`BUILDERS` maps the
-recipe's ``builder`` to the function that makes the rows. Building the same recipe twice gives
-the same rows and therefore the same content digest.
+A recipe is plain data (its YAML lives in ``conf/dataset/``). The functions here take the
+registry of builders (``{name: (params, rng) -> table}``) as an argument: the data layer knows
+how to run a builder, not which ones exist. The built-in builders (objects, glove synthesis,
+simulated tasks) live above the packages that define them, in :mod:`taskgrasp.catalog`.
+Building the same recipe twice gives the same rows and therefore the same content digest.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pyarrow as pa
+from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
 
+from .errors import RecipeError
 from .manifest import SOURCES, Manifest, Provenance
 from .refs import Version, check_name
 from .store import DatasetStore
 
-
-def _build_glove_synthetic(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
-    from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
-
-    return generate_glove_trajectories(GloveSynthConfig(**params), rng)
-
-
-def _build_object_set(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
-    from taskgrasp.models.objects import object_set_table
-
-    return object_set_table(params, rng)
-
-
-def _build_thumb_placements(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
-    from taskgrasp.models.objects import thumb_placements_table
-
-    return thumb_placements_table(params, rng)
-
-
-def _build_twc(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
-    from taskgrasp.tasks.datasets import twc_dataset
-
-    return twc_dataset(params, rng)
-
-
-def _build_tms(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
-    from taskgrasp.tasks.datasets import tms_dataset
-
-    return tms_dataset(params, rng)
-
-
-#: Builders by name: ``(params, rng) -> table``.
-BUILDERS: dict[str, Callable[[dict[str, Any], np.random.Generator], pa.Table]] = {
-    "glove_synthetic": _build_glove_synthetic,
-    "object_library": _build_object_set,
-    "thumb_labels": _build_thumb_placements,
-    "simulated_twc": _build_twc,
-    "simulated_tms": _build_tms,
-}
+#: A builder makes a dataset's rows: ``(params, rng) -> table``.
+Builder = Callable[[dict[str, Any], np.random.Generator], pa.Table]
 
 
 @dataclass(frozen=True)
@@ -73,7 +41,8 @@ class DatasetRecipe:
     kind : str
         Schema key in :data:`taskgrasp.data.schemas.SCHEMAS`.
     builder : str
-        Key in :data:`BUILDERS`.
+        Name of the builder in a registry of builders (the built-in ones:
+        :data:`taskgrasp.catalog.BUILDERS`); checked by :func:`check_builder`.
     source : str
         One of ``synthetic``, ``simulated``, ``recorded``, ``imported``.
     seed : int
@@ -99,11 +68,8 @@ class DatasetRecipe:
     def __post_init__(self):
         check_name(self.name)
         Version.parse(self.version)
-        if self.builder not in BUILDERS:
-            raise ValueError(
-                f"recipe {self.name}: builder {self.builder!r} is unknown; known builders: "
-                f"{', '.join(BUILDERS)}"
-            )
+        if not isinstance(self.builder, str) or not self.builder:
+            raise ValueError(f"recipe {self.name}: builder must be a name; got {self.builder!r}")
         if self.source not in SOURCES:
             raise ValueError(
                 f"recipe {self.name}: source {self.source!r} is not one of {', '.join(SOURCES)}"
@@ -124,9 +90,26 @@ class DatasetRecipe:
             raise ValueError(f"dataset recipe is incomplete: {err}") from None
 
 
-def generate_table(recipe: DatasetRecipe) -> pa.Table:
+def check_builder(recipe: DatasetRecipe, builders: Mapping[str, Builder]) -> Builder:
+    """The builder of ``recipe`` in ``builders``.
+
+    Raises
+    ------
+    ValueError
+        If ``builders`` has no builder of that name (the message lists the known ones).
+    """
+    if recipe.builder not in builders:
+        raise ValueError(
+            f"recipe {recipe.name}: builder {recipe.builder!r} is unknown; known builders: "
+            f"{', '.join(builders)}"
+        )
+    return builders[recipe.builder]
+
+
+def generate_table(recipe: DatasetRecipe, builders: Mapping[str, Builder]) -> pa.Table:
     """Run the recipe's builder with a generator seeded by ``recipe.seed``; write nothing."""
-    return BUILDERS[recipe.builder](dict(recipe.params), np.random.default_rng(recipe.seed))
+    build = check_builder(recipe, builders)
+    return build(dict(recipe.params), np.random.default_rng(recipe.seed))
 
 
 def recipe_provenance(recipe: DatasetRecipe, code_commit: str = "unknown") -> Provenance:
@@ -142,16 +125,21 @@ def recipe_provenance(recipe: DatasetRecipe, code_commit: str = "unknown") -> Pr
 
 
 def build_dataset(
-    store: DatasetStore, recipe: DatasetRecipe, *, code_commit: str = "unknown"
+    store: DatasetStore,
+    recipe: DatasetRecipe,
+    builders: Mapping[str, Builder],
+    *,
+    code_commit: str = "unknown",
 ) -> Manifest:
-    """Run the recipe's builder and publish the result as ``recipe.name@recipe.version``.
+    """Run the recipe's builder (from ``builders``) and publish the result as
+    ``recipe.name@recipe.version``.
 
     Raises
     ------
     DatasetExistsError
         If the version exists already (nothing is written).
     """
-    table = generate_table(recipe)
+    table = generate_table(recipe, builders)
     card = Path(recipe.card).read_text(encoding="utf-8") if recipe.card else None
     return store.write(
         recipe.name,
@@ -161,3 +149,56 @@ def build_dataset(
         provenance=recipe_provenance(recipe, code_commit),
         card=card,
     )
+
+
+def load_recipe(
+    path: Path,
+    *,
+    version: str | None = None,
+    overrides: Sequence[str] = (),
+    root: Path,
+    builders: Mapping[str, Builder],
+) -> DatasetRecipe:
+    """Compose the recipe YAML at ``path`` with dotted ``key=value`` overrides.
+
+    Parameters
+    ----------
+    path : Path
+        The recipe file, e.g. ``conf/dataset/twc.yaml``.
+    version : str, optional
+        Build this version instead of the recipe's.
+    overrides : sequence of str
+        ``key=value`` items (OmegaConf dot-list), e.g. ``params.n_trials=3``.
+    root : Path
+        Folder a relative ``card`` path is resolved against (the project root).
+    builders : mapping
+        The registry the recipe's ``builder`` must name.
+
+    Raises
+    ------
+    RecipeError
+        If the file is missing, does not parse, names a missing card, or is not a valid recipe
+        (each message names the file and the fix).
+    """
+    if not path.is_file():
+        known = ", ".join(sorted(p.stem for p in path.parent.glob("*.yaml"))) or "none"
+        folder = path.parent.relative_to(root) if path.parent.is_relative_to(root) else path.parent
+        raise RecipeError(f"no recipe {path}; recipes in {folder}/: {known}")
+    try:
+        config = OmegaConf.merge(OmegaConf.load(path), OmegaConf.from_dotlist(list(overrides)))
+        data = OmegaConf.to_container(config, resolve=True)
+    except OmegaConfBaseException as err:
+        raise RecipeError(f"{path}: {err}".replace("\n", " ")) from None
+    if version is not None:
+        data["version"] = version
+    if data.get("card"):
+        card = Path(data["card"])
+        data["card"] = str(card if card.is_absolute() else root / card)
+        if not Path(data["card"]).is_file():
+            raise RecipeError(f"{path}: the dataset card {data['card']} does not exist")
+    try:
+        recipe = DatasetRecipe.from_dict(data)
+        check_builder(recipe, builders)
+    except ValueError as err:
+        raise RecipeError(f"{path}: {err}") from None
+    return recipe

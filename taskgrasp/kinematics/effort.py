@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from taskgrasp.models.arms.spec import ArmModel
+from taskgrasp.models.arms.spec import ArmModel, Payload, build_arm
 
-from ._validate import time_vector
+from ._validate import rigid_transforms, time_vector
 from .dynamics import inverse_dynamics, wrench_to_flange
 from .errors import KinematicsInputError
 from .tracking import PathTrack, flange_trajectory, track_path
@@ -265,10 +265,6 @@ def grasp_motion_effort(
     **options
         Passed to :func:`evaluate_motion_effort` (weights, criterion, derivative, limits).
     """
-    from taskgrasp.models.arms.spec import Payload, build_arm
-
-    from ._validate import rigid_transforms
-
     grasp = rigid_transforms(T_object_wrist, "T_object_wrist")[0]
     mount = (
         np.eye(4)

@@ -58,6 +58,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from taskgrasp.sim.autograsp import approach, palm_direction, sample_palm_poses, wrist_from_palm
+from taskgrasp.sim.client import get_client
+
 from .evaluate import Evaluation, Evaluator
 from .thumb import PlanningInputError
 
@@ -252,10 +255,6 @@ def contact_energy(hand, obj, T_object_wrist, q, *, client=None) -> float:
     angle between the palm's approach axis and the direction from the palm to the object
     origin (the centre of our primitives). Gaps beyond ``2 L + 5 cm`` count as that.
     """
-    import pybullet as pb
-
-    from taskgrasp.sim.client import get_client
-
     client = client or get_client()
     lh, ob = client.hand(hand), client.object(obj)
     lh.set_wrist(T_object_wrist)
@@ -267,13 +266,7 @@ def contact_energy(hand, obj, T_object_wrist, q, *, client=None) -> float:
             tuple(hand.palm_links) + tuple(hand.frame_map[f].link for f in hand.fingertip_frames)
         )
     )
-    gaps = []
-    for name in links:
-        rows = pb.getClosestPoints(
-            lh.body, ob, query, linkIndexA=lh.link_index[name], physicsClientId=lh.cid
-        )
-        gaps.append(min((r[8] for r in rows), default=query))
-    g = np.array(gaps)
+    g = np.array([lh.gap(ob, query, name) for name in links])
     e = float(np.mean(np.maximum(g, 0.0)) / L + W_OVERLAP * np.sum(np.maximum(-g, 0.0)) / L)
     T_palm = np.asarray(T_object_wrist) @ hand.frame_pose(q, "palm_center", check=False)
     to_obj = -T_palm[:3, 3]  # toward the object origin
@@ -319,8 +312,6 @@ def _facing_start(space: AnnealSpace, obj, rng: np.random.Generator):
     the object origin from a random direction with random roll and posture, moved along its
     approach axis until a link touches (``approach``, distance queries only), then backed off
     by a random standoff in [0, 1 cm]. A pose whose approach misses stays at the ball's edge."""
-    from taskgrasp.sim.autograsp import approach, palm_direction, sample_palm_poses, wrist_from_palm
-
     ps = space.posture
     hand = ps.hand
     a = rng.uniform(ps.lower, ps.upper)

@@ -16,6 +16,16 @@ import inspect
 from datetime import datetime
 from pathlib import Path
 
+from taskgrasp import paths
+from taskgrasp.data.store import DatasetStore
+from taskgrasp.models.hands import HANDS
+from taskgrasp.models.objects import get_object
+from taskgrasp.sim.render import plot_grasp, write_grasp_html
+
+from .dataset import save_grasps
+from .inputs import _table
+from .plan import plan
+
 __all__ = ["add_plan_parser", "cmd_plan"]
 
 _EXTRA = {"out": None, "render": 3, "save": True}
@@ -23,8 +33,6 @@ _EXTRA = {"out": None, "render": 3, "save": True}
 
 def _parse(pairs: list[str]) -> dict:
     from omegaconf import OmegaConf
-
-    from .plan import plan
 
     allowed = set(inspect.signature(plan).parameters) - {"store", "obj", "grid"} | set(_EXTRA)
     out = {}
@@ -42,8 +50,6 @@ def _parse(pairs: list[str]) -> dict:
 
 def _resolve_task(store, task: str) -> str:
     """A task name from its exact name or a unique part of it (names from the twc dataset)."""
-    from .inputs import _table
-
     table, manifest = _table(store, "twc")
     names = sorted(set(table["task"].to_pylist()))
     if task in names:
@@ -59,15 +65,6 @@ def _resolve_task(store, task: str) -> str:
 
 def cmd_plan(args) -> int:
     from tabulate import tabulate
-
-    from taskgrasp import paths
-    from taskgrasp.data.store import DatasetStore
-    from taskgrasp.models.hands import HANDS
-    from taskgrasp.models.objects import get_object
-    from taskgrasp.sim.render import plot_grasp, write_grasp_html
-
-    from .dataset import save_grasps
-    from .plan import plan
 
     kw = _parse(args.pairs)
     extra = {k: kw.pop(k, v) for k, v in _EXTRA.items()}

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pyarrow as pa
 
+from taskgrasp import paths
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import Version
 from taskgrasp.data.schemas import GRASPS
@@ -45,8 +46,6 @@ def grasps_table(results) -> pa.Table:
 
 def save_grasps(store, results, *, name: str = "grasps", code_commit: str | None = None):
     """Publish the grasps of ``results`` (PlanResult or list) as the next ``name@1.0.N``."""
-    from taskgrasp import paths
-
     results = results if isinstance(results, list | tuple) else [results]
     versions = [v for v in store.versions(name) if (v.major, v.minor) == (1, 0)]
     version = Version(1, 0, max(v.patch for v in versions) + 1) if versions else Version(1, 0, 0)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from taskgrasp import paths
+from taskgrasp.catalog import build_dataset, load_recipe
 from taskgrasp.data.errors import DatasetNotFoundError
 from taskgrasp.models.objects.labels import ThumbLabels
 
@@ -42,10 +43,7 @@ def _table(store, name: str, ref: str | None = None):
             raise DatasetNotFoundError(
                 f"{ref} is not in {store.root}; build it with `taskgrasp datasets build {name}`"
             ) from None
-    from taskgrasp.cli import load_recipe
-    from taskgrasp.data.recipes import build_dataset
-
-    recipe = load_recipe(name, ref.split("@")[1], [])
+    recipe = load_recipe(name, ref.split("@")[1])
     build_dataset(store, recipe, code_commit=paths.code_commit())
     return store.load(ref), store.manifest(ref)
 

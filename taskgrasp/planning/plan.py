@@ -19,7 +19,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from taskgrasp import paths
+from taskgrasp.data.store import DatasetStore
+from taskgrasp.kinematics.effort import grasp_motion_effort
+from taskgrasp.models.hands import HANDS
+from taskgrasp.models.objects import OBJECTS, get_object
+from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
+
+from .annealing import anneal
 from .evaluate import Evaluation, Evaluator, TaskWrenches
+from .inputs import load_arm, load_labels, load_task, load_task_motion
 from .search import coarse_to_fine, grid_search, score_key, spread_stage
 from .select import rank as rank_grasps
 from .thumb import PlanningInputError, SearchGrid
@@ -131,8 +140,6 @@ class PlanResult:
 
 def resolve_type(grasp_type: str | None) -> str | None:
     """A robot grasp type from a robot or human type name (Table 3)."""
-    from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
-
     if grasp_type is None or grasp_type in BARRETT_TYPES:
         return grasp_type
     if grasp_type in HUMAN_TO_BARRETT:
@@ -145,8 +152,6 @@ def resolve_type(grasp_type: str | None) -> str | None:
 
 def _grid_chunk(args) -> list[Evaluation]:
     """Worker: stage 1 of the grid for some labels (a fresh process, its own pybullet)."""
-    from taskgrasp.models.hands import HANDS
-
     hand_key, obj, grasp_type, task, labels, grid, ids, both, sphere, support, mu, m = args
     ev = Evaluator(HANDS[hand_key](), obj, grasp_type, task, support=support, mu=mu, m=m)
     return grid_search(ev, labels, grid, label_ids=ids, both_directions=both,
@@ -173,8 +178,6 @@ def _parallel_grid(ev, labels, grid, ids, both, sphere, n_jobs, bar) -> list[Eva
 
 
 def _effort(grasps, motion, arm) -> np.ndarray:
-    from taskgrasp.kinematics.effort import grasp_motion_effort
-
     out = np.full(len(grasps), np.nan)
     for i, g in enumerate(grasps):
         r = grasp_motion_effort(
@@ -278,13 +281,6 @@ def plan(
     progress : bool
         Show a progress bar.
     """
-    from taskgrasp import paths
-    from taskgrasp.data.store import DatasetStore
-    from taskgrasp.models.hands import HANDS
-    from taskgrasp.models.objects import OBJECTS, get_object
-
-    from .inputs import load_arm, load_labels, load_task, load_task_motion
-
     if obj is None and object not in OBJECTS:
         raise PlanningInputError(f"object {object!r} is unknown; objects: {', '.join(OBJECTS)}")
     if hand not in HANDS or hand == "parallel_jaw":
@@ -328,8 +324,6 @@ def plan(
         bar = tqdm(desc=f"plan {object} {hand}", unit="cand", disable=None, mininterval=0.5)
     tick = bar.update if bar is not None else None
     if planner == "graspit_sa":
-        from .annealing import anneal
-
         evals = anneal(ev, budget=budget, seed=seed, progress=tick)
     else:
         labels = load_labels(store, object, labels_ref)  # a scaled `obj` keeps its labels

@@ -24,6 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from taskgrasp.models.objects.model import make_object_model
+from taskgrasp.sim.autograsp import CONTACT_TOL, QUERY_DIST, hand_chains, palm_direction
+from taskgrasp.sim.client import get_client
+
 from .evaluate import Evaluation, Evaluator
 from .thumb import PlanningInputError
 
@@ -48,8 +52,6 @@ def scaled_object(obj, scale: float, *, name: str | None = None):
         same density (mass x ``scale^3``, inertia x ``scale^5``), characteristic length x
         ``scale``. Regions are dropped (they serve labelling, not grasping).
     """
-    from taskgrasp.models.objects.model import make_object_model
-
     scale = float(scale)
     if not (np.isfinite(scale) and scale > 0):
         raise PlanningInputError(f"scaled_object: expected a scale > 0; found {scale}")
@@ -106,11 +108,6 @@ def thumb_shift(T_object_wrist, normal, direction, error: float, angle: float) -
 def start_gap(hand, obj, T_object_wrist, q_start, *, client=None) -> float:
     """Smallest gap (m, negative = overlap) between the hand at its pre-grasp and the object,
     measured as autograsp's start check does (chains at their start of closing)."""
-    import pybullet as pb
-
-    from taskgrasp.sim.autograsp import QUERY_DIST, hand_chains
-    from taskgrasp.sim.client import get_client
-
     client = client or get_client()
     lh, ob = client.hand(hand), client.object(obj)
     q0 = hand.check_q(q_start).copy()
@@ -119,8 +116,7 @@ def start_gap(hand, obj, T_object_wrist, q_start, *, client=None) -> float:
         q[list(ch.joints)] = ch.path(ch.s_start(q0), q0)
     lh.set_wrist(np.asarray(T_object_wrist, float))
     lh.set_q(q)
-    rows = pb.getClosestPoints(lh.body, ob, QUERY_DIST, physicsClientId=lh.cid)
-    return float(min((r[8] for r in rows), default=QUERY_DIST))
+    return float(lh.gap(ob, QUERY_DIST))
 
 
 @dataclass(frozen=True, eq=False)
@@ -162,8 +158,6 @@ def reclose(
     push it deeper. Scores as the planner's :class:`Evaluator` (L1 epsilon and volume,
     ``mu``, ``m`` pyramid edges, torque / the object's characteristic length).
     """
-    from taskgrasp.sim.autograsp import CONTACT_TOL, palm_direction
-
     T = np.array(T_object_wrist, dtype=float, copy=True)
     if retreat is None:
         retreat = -(T[:3, :3] @ palm_direction(hand))

@@ -33,7 +33,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from taskgrasp.sim.autograsp import _gap, shape_bound
+from taskgrasp.sim.autograsp import shape_bound
+from taskgrasp.sim.client import get_client
 
 from .evaluate import Evaluation, Evaluator
 from .thumb import SearchGrid, pad_target, thumb_pad, thumb_posture, wrist_from_thumb
@@ -82,15 +83,11 @@ def thumb_candidate(hand, pad, labels, c: ThumbCandidate):
 
 def palm_gap(hand, obj, T_object_wrist, q, *, client=None, query: float = 0.05) -> float:
     """Smallest gap between the hand's palm links and the object (m; negative = overlap)."""
-    import pybullet as pb
-
-    from taskgrasp.sim.client import get_client
-
     client = client or get_client()
     lh, ob = client.hand(hand), client.object(obj)
     lh.set_wrist(T_object_wrist)
     lh.set_q(q)
-    return min(_gap(pb, lh, ob, n, query) for n in hand.palm_links)
+    return min(lh.gap(ob, query, n) for n in hand.palm_links)
 
 
 def palm_reach(hand, pad, q) -> float:

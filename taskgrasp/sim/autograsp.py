@@ -41,6 +41,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from taskgrasp.models.hands import HandInputError
+
 from .client import LoadedHand, SimClient, get_client
 from .contacts import Contacts, GraspQuality, contacts_from_closest_points, grasp_quality
 
@@ -337,13 +339,6 @@ class GraspResult:
 
 
 # ---------------------------------------------------------------------------- core
-def _gap(pb, lh: LoadedHand, obj_body: int, link: str, query: float) -> float:
-    rows = pb.getClosestPoints(
-        lh.body, obj_body, query, linkIndexA=lh.link_index[link], physicsClientId=lh.cid
-    )
-    return min((r[8] for r in rows), default=query)
-
-
 def _place(rjs, body, cid, q, joints, pb_joints, free, target) -> None:
     for k, j in enumerate(joints):
         if free[k]:
@@ -425,8 +420,6 @@ def _start_q(model, q_start):
 
 
 def _check_pose(T) -> np.ndarray:
-    from taskgrasp.models.hands import HandInputError
-
     T = np.asarray(T, dtype=float)
     if T.shape != (4, 4) or not np.isfinite(T).all():
         raise HandInputError(

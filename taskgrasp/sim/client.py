@@ -29,6 +29,8 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from taskgrasp.models.hands import hand_urdf
+
 __all__ = ["LoadedHand", "SimClient", "get_client", "object_key", "sphere_radius"]
 
 
@@ -106,6 +108,14 @@ class LoadedHand:
         for i in sel:
             pb.resetJointState(self.body, int(idx[i]), float(q[i]), physicsClientId=self.cid)
 
+    def gap(self, body: int, query: float, link: str | None = None) -> float:
+        """Smallest signed distance (m; negative = overlap) from the hand, or its link
+        ``link``, to the body ``body`` at their current poses; ``query`` (m) when nothing is
+        closer than ``query`` (pybullet ``getClosestPoints``)."""
+        kwargs = {} if link is None else {"linkIndexA": self.link_index[link]}
+        rows = _pb().getClosestPoints(self.body, body, query, physicsClientId=self.cid, **kwargs)
+        return min((r[8] for r in rows), default=query)
+
 
 class SimClient:
     """A pybullet DIRECT client with cached hands and objects (use :func:`get_client`)."""
@@ -129,7 +139,6 @@ class SimClient:
         if hit is not None and hit.model is model:
             return hit
         pb = _pb()
-        from taskgrasp.models.hands import hand_urdf
 
         text = hand_urdf(model, visual=False)
         digest = hashlib.sha1(text.encode()).hexdigest()[:16]

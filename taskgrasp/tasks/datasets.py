@@ -18,6 +18,8 @@ import numpy as np
 
 from .demos import run_task
 from .spec import TaskSpec, load_task, task_names
+from .tms import tms_table
+from .twc import twc_table
 
 __all__ = ["simulate_tasks", "tms_dataset", "twc_dataset"]
 
@@ -66,15 +68,11 @@ def simulate_tasks(params: dict[str, Any], rng: np.random.Generator):
 
 def twc_dataset(params: dict[str, Any], rng: np.random.Generator):
     """The ``twc`` table (schema :data:`taskgrasp.data.schemas.TWC`)."""
-    from .twc import twc_table
-
     records, tools, _ = simulate_tasks(params, rng)
     return twc_table(records, tools)
 
 
 def tms_dataset(params: dict[str, Any], rng: np.random.Generator):
     """The ``tms`` table (schema :data:`taskgrasp.data.schemas.TMS`)."""
-    from .tms import tms_table
-
     records, tools, _ = simulate_tasks(params, rng)
     return tms_table(records, tools)

@@ -6,6 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from taskgrasp.models.objects import get_object
+from taskgrasp.sim.demonstration import ControllerGains, demonstrate
+
 from .spec import TaskSpec
 from .trajectories import TRAJECTORIES, tool_points
 
@@ -46,9 +49,6 @@ def draw_variations(spec: TaskSpec, rng: np.random.Generator) -> list[tuple[str,
 
 def run_trial(spec: TaskSpec, draw: dict, *, dt: float = 1e-3, require_contact: bool = True):
     """Simulate one trial of ``spec`` with parameters ``draw``; returns a Demonstration."""
-    from taskgrasp.models.objects import get_object
-    from taskgrasp.sim.demonstration import ControllerGains, demonstrate
-
     tool = get_object(spec.tool)
     T_ref, ff = TRAJECTORIES[spec.trajectory](tool, dict(spec.params), draw, dt)
     env_params = dict(spec.env_params)

@@ -55,6 +55,9 @@ import pandas as pd
 import pyarrow as pa
 from scipy.spatial.transform import Rotation
 
+from taskgrasp.data.manifest import Provenance
+from taskgrasp.data.schemas import TWC
+
 from .twc import _vec
 
 __all__ = [
@@ -421,8 +424,6 @@ def import_ft_csv(path: str | Path, options: FtCsvOptions | None = None) -> FtIm
         named) without ``drop_nan``, non-increasing time within a trial (line named), bad
         transform or orientation.
     """
-    from taskgrasp.data.schemas import TWC
-
     options = options or FtCsvOptions()
     if not isinstance(options, FtCsvOptions):
         raise TypeError(f"import_ft_csv expects FtCsvOptions; got {type(options).__name__}")
@@ -548,8 +549,6 @@ def write_ft_dataset(
     ``synthetic`` for a synthesised one (never pass synthesised data as recorded). Returns
     ``(manifest, result)``.
     """
-    from taskgrasp.data.manifest import Provenance
-
     result = import_ft_csv(csv, options)
     csv = Path(csv)
     provenance = Provenance(

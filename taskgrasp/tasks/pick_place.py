@@ -30,6 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from taskgrasp.models.objects import get_object
+from taskgrasp.sim.demonstration import ControllerGains, demonstrate
+
 __all__ = ["PHASES", "PickPlaceDemo", "pick_place_demos", "pick_place_reference"]
 
 PHASES = ("grasp", "lift", "place", "release")
@@ -102,9 +105,6 @@ def pick_place_demos(
     pick and place). Grip model (module docstring): friction ``mu``, safety ``margin``,
     ``preload`` (N).
     """
-    from taskgrasp.models.objects import get_object
-    from taskgrasp.sim.demonstration import ControllerGains, demonstrate
-
     tool = get_object(tool_name)
     demos = []
     for _ in range(n):

@@ -11,6 +11,13 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from taskgrasp import paths
+from taskgrasp.models.objects import OBJECTS
+from taskgrasp.sim.demonstration import ControllerGains
+from taskgrasp.sim.environments import ENVIRONMENTS
+
+from .trajectories import TRAJECTORIES
+
 __all__ = ["TaskSpec", "TaskSpecError", "load_task", "task_names"]
 
 
@@ -66,12 +73,6 @@ class TaskSpec:
     description: str = ""
 
     def __post_init__(self):
-        from taskgrasp.models.objects import OBJECTS
-        from taskgrasp.sim.demonstration import ControllerGains
-        from taskgrasp.sim.environments import ENVIRONMENTS
-
-        from .trajectories import TRAJECTORIES
-
         where = f"task {self.name!r}"
         if self.tool not in OBJECTS:
             raise TaskSpecError(
@@ -130,8 +131,6 @@ class TaskSpec:
 
 
 def _task_dir() -> Path:
-    from taskgrasp import paths
-
     return paths.conf_dir() / "task"
 
 

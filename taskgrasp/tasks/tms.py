@@ -11,15 +11,17 @@ import numpy as np
 import pyarrow as pa
 from scipy.spatial.transform import Rotation
 
-from .twc import _vec
+from taskgrasp.data.schemas import TMS
+from taskgrasp.kinematics.builtin_motions import TaskMotion
+from taskgrasp.models.objects import get_object
+
+from .twc import _vec, twc_arrays
 
 __all__ = ["task_motion", "tms_poses", "tms_table", "trial_rows"]
 
 
 def tms_table(records, tools: dict[str, str]) -> pa.Table:
     """Rows of the ``tms`` dataset from :class:`~taskgrasp.tasks.demos.DemoRecord` s."""
-    from taskgrasp.data.schemas import TMS
-
     meta: dict[str, list] = {k: [] for k in ("task", "tool", "demonstrator", "trial", "step")}
     parts: dict[str, list] = {k: [] for k in ("t", "p", "q", "v", "w", "a", "al")}
     for r in records:
@@ -91,11 +93,6 @@ def task_motion(tms: pa.Table, twc: pa.Table, task: str, demonstrator: str, tria
     frame, about the COM, gravity excluded: the tool's weight enters the dynamics as payload),
     the tool's library mass. ``source = "simulated"``.
     """
-    from taskgrasp.kinematics.builtin_motions import TaskMotion
-    from taskgrasp.models.objects import get_object
-
-    from .twc import twc_arrays
-
     m_rows = trial_rows(tms, task, demonstrator, trial)
     w_rows = trial_rows(twc, task, demonstrator, trial)
     if m_rows.num_rows != w_rows.num_rows:

@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pyarrow as pa
 
+from taskgrasp.data.schemas import TWC
+
 __all__ = ["twc_arrays", "twc_table"]
 
 
@@ -24,8 +26,6 @@ def twc_table(records, tools: dict[str, str]) -> pa.Table:
 
     ``tools``: task name -> tool name.
     """
-    from taskgrasp.data.schemas import TWC
-
     cols: dict[str, list] = {k: [] for k in ("task", "tool", "demonstrator", "trial", "step")}
     time, w, wc, wn, nc = [], [], [], [], []
     for r in records:

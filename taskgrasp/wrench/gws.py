@@ -39,6 +39,7 @@ from scipy.optimize import nnls
 
 from ._validate import float_array, positive_float, wrenches6
 from .errors import DegenerateGraspError, WrenchInputError
+from .grasp_matrix import primitive_wrenches
 from .hull import convex_hull_facets, minkowski_sum_vertices
 
 __all__ = [
@@ -203,8 +204,6 @@ class GraspWrenchSpace:
     ) -> GraspWrenchSpace:
         """Build the GWS of point contacts (see
         :func:`~taskgrasp.wrench.grasp_matrix.primitive_wrenches` for the parameters)."""
-        from .grasp_matrix import primitive_wrenches
-
         w = primitive_wrenches(
             points,
             normals,

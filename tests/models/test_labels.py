@@ -10,7 +10,8 @@ import pyarrow as pa
 import pytest
 import trimesh
 
-from taskgrasp.data.recipes import DatasetRecipe, build_dataset, generate_table
+from taskgrasp.catalog import build_dataset, generate_table
+from taskgrasp.data.recipes import DatasetRecipe
 from taskgrasp.data.schemas import SCHEMAS
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.objects import OBJECTS, get_object

@@ -5,7 +5,8 @@ from __future__ import annotations
 import mlflow
 import pytest
 
-from taskgrasp.data.recipes import DatasetRecipe, build_dataset
+from taskgrasp.catalog import build_dataset
+from taskgrasp.data.recipes import DatasetRecipe
 
 pytestmark = pytest.mark.slow
 OBJECTS = ["mug", "tote_tool", "sphere"]

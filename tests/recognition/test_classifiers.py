@@ -9,7 +9,8 @@ from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
 from sklearn.neighbors import KNeighborsClassifier
 
 from taskgrasp import paths
-from taskgrasp.data.recipes import DatasetRecipe, generate_table
+from taskgrasp.catalog import generate_table
+from taskgrasp.data.recipes import DatasetRecipe
 from taskgrasp.recognition.classifiers import DISSERTATION_CONFIG, FinalPose, build_method
 from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
 from taskgrasp.recognition.protocols import PROTOCOLS, evaluate

@@ -13,6 +13,9 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
+from taskgrasp.data.schemas import OBJECT_SET, THUMB_PLACEMENTS
+
+from .labels import label_object
 from .library import BUILDERS, PRIMITIVES, TABLE4, TASK_TOOLS, build_object, category
 from .model import (
     MeshFormatError,
@@ -73,8 +76,6 @@ def _names(params: dict[str, Any]) -> list[str]:
 
 def object_set_table(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
     """Rows of the ``object_set`` dataset: one per library object (``params['objects']``)."""
-    from taskgrasp.data.schemas import OBJECT_SET
-
     del rng  # procedural objects are deterministic
     models = [get_object(n) for n in _names(params)]
     columns = {
@@ -97,10 +98,6 @@ def object_set_table(params: dict[str, Any], rng: np.random.Generator) -> pa.Tab
 
 def thumb_placements_table(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
     """Rows of the ``thumb_placements`` dataset: labels of each object, drawn from ``rng``."""
-    from taskgrasp.data.schemas import THUMB_PLACEMENTS
-
-    from .labels import label_object
-
     objects, ids, pos, nor, dirs, axes, regions, sources = ([] for _ in range(8))
     for name in _names(params):
         labels = label_object(get_object(name), rng)
