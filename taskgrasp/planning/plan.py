@@ -18,6 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
+from tqdm.auto import tqdm
 
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
@@ -33,7 +34,22 @@ from .search import coarse_to_fine, grid_search, score_key, spread_stage
 from .select import rank as rank_grasps
 from .thumb import PlanningInputError, SearchGrid
 
-__all__ = ["PLANNERS", "PlanResult", "PlannedGrasp", "plan", "resolve_type"]
+__all__ = [
+    "PLANNERS",
+    "PlanInputs",
+    "PlanResult",
+    "PlannedGrasp",
+    "build_evaluator",
+    "check_request",
+    "closed_grasps",
+    "default_grid",
+    "motion_effort",
+    "plan",
+    "planned_grasps",
+    "resolve_inputs",
+    "resolve_type",
+    "search",
+]
 
 PLANNERS = ("thumb_grid", "thumb_refine", "graspit_sa")
 
@@ -190,6 +206,268 @@ def _effort(grasps, motion, arm) -> np.ndarray:
     return out
 
 
+# ---------------------------------------------------------------------------- stages
+# plan() is the composition of the functions below, in this order.
+
+
+@dataclass(frozen=True, eq=False)
+class PlanInputs:
+    """What one plan works on, resolved from its arguments (stage 2 of :func:`plan`).
+
+    Attributes
+    ----------
+    object : str
+        The object's library name (its thumb labels and task demonstrations go by it).
+    hand_name : str
+        The hand's registry key (``barrett``, ``shadow``).
+    store : DatasetStore
+        Where the labels, task wrenches and motions are read.
+    obj : ObjectModel
+        The object (object frame = world frame of the search).
+    hand : HandModel
+        A fresh model of the hand.
+    robot_type : str or None
+        The robot grasp type (a human type mapped by Table 3); None = unconstrained.
+    f_max : float
+        Hand force cap of k0 (N; ``inf`` = no cap).
+    task_wrenches : TaskWrenches or None
+        The task's down-sampled wrench cluster (None without a task).
+    grid : SearchGrid
+        The thumb grid of the thumb-constrained planners.
+    """
+
+    object: str
+    hand_name: str
+    store: DatasetStore
+    obj: object
+    hand: object
+    robot_type: str | None
+    f_max: float
+    task_wrenches: TaskWrenches | None
+    grid: SearchGrid
+
+    @property
+    def sphere(self) -> bool:
+        """Whether the grasp type is a sphere type (the thumb search also varies spread)."""
+        return self.robot_type is not None and self.robot_type.endswith("sphere")
+
+
+def check_request(
+    object: str,
+    hand: str,
+    task: str | None,
+    *,
+    planner: str,
+    rank: str | None,
+    arm: str | None,
+    top_n: int,
+    n_jobs: int,
+    budget: int,
+    known_object: bool,
+) -> str:
+    """Stage 1: refuse a request that cannot be planned, before anything is loaded.
+
+    Parameters
+    ----------
+    object, hand, task, planner, rank, arm, top_n, n_jobs, budget
+        As in :func:`plan`.
+    known_object : bool
+        Whether the caller gave its own object model (then ``object`` only names it).
+
+    Returns
+    -------
+    str
+        The ranking to use: ``rank``, else ``coverage`` with a task and ``epsilon`` without.
+
+    Raises
+    ------
+    PlanningInputError
+        Naming the unknown object, hand or planner, a count below 1, or an effort ranking
+        without a task and an arm.
+    """
+    if not known_object and object not in OBJECTS:
+        raise PlanningInputError(f"object {object!r} is unknown; objects: {', '.join(OBJECTS)}")
+    if hand not in HANDS or hand == "parallel_jaw":
+        raise PlanningInputError(f"hand {hand!r} is not plannable; hands: barrett, shadow")
+    if planner not in PLANNERS:
+        raise PlanningInputError(f"planner {planner!r} is unknown; planners: {', '.join(PLANNERS)}")
+    if top_n < 1 or n_jobs < 1 or budget < 1:
+        raise PlanningInputError("top_n, n_jobs and budget must be >= 1")
+    rank = rank or ("coverage" if task else "epsilon")
+    if rank in ("weighted", "serial") and (arm is None or task is None):
+        raise PlanningInputError(
+            f"rank={rank} needs the motion effort: give a task and arm=puma560 (or another)"
+        )
+    return rank
+
+
+def default_grid(hand: str) -> SearchGrid:
+    """The thumb grid of ``hand``: 5-degree steps for the Barrett hand; eigengrasp amplitudes
+    0..2 (flexion) and 0..1 (spread) in steps of 0.1 for the Shadow hand."""
+    if hand == "barrett":
+        return SearchGrid()
+    return SearchGrid(flexion=(0.0, 2.0), flexion_step=0.1, spread=(0.0, 1.0), spread_step=0.1,
+                      stage1_spread=0.5)  # fmt: skip
+
+
+def resolve_inputs(
+    object: str,
+    hand: str,
+    task: str | None,
+    grasp_type: str | None,
+    *,
+    store=None,
+    obj=None,
+    f_max: float | None = None,
+    twc_samples: int = 500,
+    seed: int = 0,
+    twc_ref: str | None = None,
+    grid: SearchGrid | None = None,
+) -> PlanInputs:
+    """Stage 2: the object and hand models, the robot grasp type, the force cap and the task
+    wrenches (read from the ``twc`` dataset, down-sampled to ``twc_samples`` with ``seed``).
+
+    Arguments as in :func:`plan`; ``store`` defaults to the project's datasets folder, ``obj``
+    to the library's model of ``object``, ``f_max`` to the hand's (else no cap), ``grid`` to
+    :func:`default_grid`.
+    """
+    store = store or DatasetStore(paths.datasets_root())
+    obj = obj if obj is not None else get_object(object)
+    model = HANDS[hand]()
+    robot_type = resolve_type(grasp_type)
+    if f_max is None:
+        f_max = float((model.extra or {}).get("f_max", np.inf))
+    wrenches = (
+        load_task(
+            store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref, tool=object
+        )  # fmt: skip
+        if task
+        else None
+    )
+    grid = grid if grid is not None else default_grid(hand)
+    return PlanInputs(object, hand, store, obj, model, robot_type, f_max, wrenches, grid)
+
+
+def build_evaluator(
+    inputs: PlanInputs, planner: str, *, support=None, mu: float = 0.9, m: int = 8
+) -> Evaluator:
+    """Stage 3: the evaluator every candidate goes through (closing, contacts, epsilon,
+    coverage). ``graspit_sa`` searches without a grasp-type rule; ``support``, ``mu`` and
+    ``m`` as in :func:`plan`."""
+    robot_type = None if planner == "graspit_sa" else inputs.robot_type
+    return Evaluator(inputs.hand, inputs.obj, robot_type, inputs.task_wrenches,
+                     support=support, mu=mu, m=m)  # fmt: skip
+
+
+def search(
+    ev: Evaluator,
+    inputs: PlanInputs,
+    planner: str,
+    *,
+    budget: int = 2000,
+    seed: int = 0,
+    labels_ref: str | None = None,
+    max_labels: int | None = None,
+    both_directions: bool = True,
+    n_jobs: int = 1,
+    progress: bool = False,
+) -> list[Evaluation]:
+    """Stage 4: run the planner and return every evaluated candidate in evaluation order.
+
+    ``graspit_sa`` anneals ``budget`` evaluations; the thumb planners search the grid over the
+    thumb labels of the object (at most ``max_labels``, evenly spread), ``thumb_grid`` in
+    ``n_jobs`` processes. Arguments as in :func:`plan`.
+    """
+    bar = None
+    if progress:
+        desc = f"plan {inputs.object} {inputs.hand_name}"
+        bar = tqdm(desc=desc, unit="cand", disable=None, mininterval=0.5)
+    tick = bar.update if bar is not None else None
+    grid, sphere = inputs.grid, inputs.sphere
+    if planner == "graspit_sa":
+        evals = anneal(ev, budget=budget, seed=seed, progress=tick)
+    else:
+        # a scaled `obj` keeps the labels of the library object it was made from
+        labels = load_labels(inputs.store, inputs.object, labels_ref)
+        ids = list(range(len(labels)))
+        if max_labels is not None and max_labels < len(ids):
+            ids = [int(i) for i in np.linspace(0, len(ids) - 1, max_labels).round()]
+        if planner == "thumb_refine":
+            evals = coarse_to_fine(ev, labels, grid, label_ids=ids, both_directions=both_directions,
+                                   search_spread=sphere, progress=tick)  # fmt: skip
+        elif n_jobs > 1:
+            evals = _parallel_grid(ev, labels, grid, ids, both_directions, sphere, n_jobs, bar)
+            if sphere:
+                evals += spread_stage(ev, labels, evals, grid, 5, tick)
+                for i, e in enumerate(evals):
+                    e.index = i
+        else:
+            evals = grid_search(ev, labels, grid, label_ids=ids, both_directions=both_directions,
+                                search_spread=sphere, progress=tick)  # fmt: skip
+    if bar is not None:
+        bar.close()
+    return evals
+
+
+def closed_grasps(evals: list[Evaluation]) -> list[Evaluation]:
+    """Stage 5: the candidates that were scored and are force closure, in evaluation order."""
+    return [e for e in evals if e.scored and e.force_closure]
+
+
+def motion_effort(
+    good: list[Evaluation],
+    store,
+    task: str | None,
+    arm: str | None,
+    *,
+    effort_top: int = 10,
+    twc_ref: str | None = None,
+    tms_ref: str | None = None,
+) -> tuple[list[Evaluation], np.ndarray]:
+    """Stage 6: the motion effort ``Q_e`` of the ``effort_top`` best grasps by coverage.
+
+    Returns
+    -------
+    grasps : list of Evaluation
+        ``good`` itself without an arm or a task; else its ``effort_top`` best by
+        :func:`~taskgrasp.planning.search.score_key`, best first.
+    effort : (len(grasps),) array
+        ``Q_e`` of each (NaN where the motion is unreachable, and everywhere without an arm).
+    """
+    if arm is None or task is None or not good:
+        return good, np.full(len(good), np.nan)
+    by_cov = sorted(range(len(good)), key=lambda i: score_key(good[i]), reverse=True)
+    top = [good[i] for i in by_cov[:effort_top]]
+    motion = load_task_motion(store, task, twc_ref=twc_ref, tms_ref=tms_ref)
+    return top, _effort(top, motion, load_arm(arm))
+
+
+def planned_grasps(
+    good: list[Evaluation],
+    effort: np.ndarray,
+    inputs: PlanInputs,
+    task: str | None,
+    *,
+    rank: str,
+    top_n: int,
+    weight: float = 0.5,
+    threshold: float = 0.9,
+) -> list[PlannedGrasp]:
+    """Stage 7: rank ``good`` (:func:`~taskgrasp.planning.select.rank` by ``rank``, with
+    ``effort`` for the effort rankings) and keep the ``top_n`` best as PlannedGrasps."""
+    order = (
+        rank_grasps(good, rank, effort=effort, weight=weight, threshold=threshold) if good else []
+    )
+    return [
+        PlannedGrasp(inputs.hand.name, inputs.object, task, inputs.robot_type, r,
+                     good[i].T_object_wrist,
+                     good[i].q_start, good[i].q, good[i].contacts, good[i].epsilon,
+                     good[i].volume, good[i].coverage, float(effort[i]), good[i].force_closure,
+                     good[i].palm_contact, good[i].index, dict(good[i].meta))
+        for r, i in enumerate(order[:top_n])
+    ]  # fmt: skip
+
+
 def plan(
     object: str,
     hand: str = "barrett",
@@ -280,96 +558,71 @@ def plan(
         Use this model instead of the library's (e.g. a scaled object); ``object`` names it.
     progress : bool
         Show a progress bar.
-    """
-    if obj is None and object not in OBJECTS:
-        raise PlanningInputError(f"object {object!r} is unknown; objects: {', '.join(OBJECTS)}")
-    if hand not in HANDS or hand == "parallel_jaw":
-        raise PlanningInputError(f"hand {hand!r} is not plannable; hands: barrett, shadow")
-    if planner not in PLANNERS:
-        raise PlanningInputError(f"planner {planner!r} is unknown; planners: {', '.join(PLANNERS)}")
-    if top_n < 1 or n_jobs < 1 or budget < 1:
-        raise PlanningInputError("top_n, n_jobs and budget must be >= 1")
-    rank = rank or ("coverage" if task else "epsilon")
-    if rank in ("weighted", "serial") and (arm is None or task is None):
-        raise PlanningInputError(
-            f"rank={rank} needs the motion effort: give a task and arm=puma560 (or another)"
-        )
-    t0 = time.perf_counter()
-    store = store or DatasetStore(paths.datasets_root())
-    obj = obj if obj is not None else get_object(object)
-    model = HANDS[hand]()
-    robot_type = resolve_type(grasp_type)
-    if f_max is None:
-        f_max = float((model.extra or {}).get("f_max", np.inf))
-    wrenches = (
-        load_task(
-            store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref, tool=object
-        )  # fmt: skip
-        if task
-        else None
-    )
-    ev = Evaluator(model, obj, None if planner == "graspit_sa" else robot_type, wrenches,
-                   support=support, mu=mu, m=m)  # fmt: skip
-    if grid is None:
-        grid = SearchGrid() if hand == "barrett" else SearchGrid(flexion=(0.0, 2.0),
-                                                                 flexion_step=0.1,
-                                                                 spread=(0.0, 1.0),
-                                                                 spread_step=0.1,
-                                                                 stage1_spread=0.5)  # fmt: skip
-    sphere = robot_type is not None and robot_type.endswith("sphere")
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
 
-        bar = tqdm(desc=f"plan {object} {hand}", unit="cand", disable=None, mininterval=0.5)
-    tick = bar.update if bar is not None else None
-    if planner == "graspit_sa":
-        evals = anneal(ev, budget=budget, seed=seed, progress=tick)
-    else:
-        labels = load_labels(store, object, labels_ref)  # a scaled `obj` keeps its labels
-        ids = list(range(len(labels)))
-        if max_labels is not None and max_labels < len(ids):
-            ids = [int(i) for i in np.linspace(0, len(ids) - 1, max_labels).round()]
-        if planner == "thumb_refine":
-            evals = coarse_to_fine(ev, labels, grid, label_ids=ids, both_directions=both_directions,
-                                   search_spread=sphere, progress=tick)  # fmt: skip
-        elif n_jobs > 1:
-            evals = _parallel_grid(ev, labels, grid, ids, both_directions, sphere, n_jobs, bar)
-            if sphere:
-                evals += spread_stage(ev, labels, evals, grid, 5, tick)
-                for i, e in enumerate(evals):
-                    e.index = i
-        else:
-            evals = grid_search(ev, labels, grid, label_ids=ids, both_directions=both_directions,
-                                search_spread=sphere, progress=tick)  # fmt: skip
-    if bar is not None:
-        bar.close()
-    good = [e for e in evals if e.scored and e.force_closure]
-    effort = np.full(len(good), np.nan)
-    if arm is not None and task is not None and good:
-        by_cov = sorted(range(len(good)), key=lambda i: score_key(good[i]), reverse=True)
-        top = by_cov[:effort_top]
-        good_top = [good[i] for i in top]
-        motion = load_task_motion(store, task, twc_ref=twc_ref, tms_ref=tms_ref)
-        q_e = _effort(good_top, motion, load_arm(arm))
-        good, effort = good_top, q_e
-    order = (
-        rank_grasps(good, rank, effort=effort, weight=weight, threshold=threshold) if good else []
+    Notes
+    -----
+    The stages, in order: :func:`check_request` (refuse before loading anything),
+    :func:`resolve_inputs`, :func:`build_evaluator`, :func:`search`, :func:`closed_grasps`,
+    :func:`motion_effort`, :func:`planned_grasps`, then the :class:`PlanResult`.
+    """
+    rank = check_request(
+        object,
+        hand,
+        task,
+        planner=planner,
+        rank=rank,
+        arm=arm,
+        top_n=top_n,
+        n_jobs=n_jobs,
+        budget=budget,
+        known_object=obj is not None,
     )
-    grasps = [
-        PlannedGrasp(model.name, object, task, robot_type, r, good[i].T_object_wrist,
-                     good[i].q_start, good[i].q, good[i].contacts, good[i].epsilon,
-                     good[i].volume, good[i].coverage, float(effort[i]), good[i].force_closure,
-                     good[i].palm_contact, good[i].index, dict(good[i].meta))
-        for r, i in enumerate(order[:top_n])
-    ]  # fmt: skip
+    t0 = time.perf_counter()
+    inputs = resolve_inputs(
+        object,
+        hand,
+        task,
+        grasp_type,
+        store=store,
+        obj=obj,
+        f_max=f_max,
+        twc_samples=twc_samples,
+        seed=seed,
+        twc_ref=twc_ref,
+        grid=grid,
+    )
+    ev = build_evaluator(inputs, planner, support=support, mu=mu, m=m)
+    evals = search(
+        ev,
+        inputs,
+        planner,
+        budget=budget,
+        seed=seed,
+        labels_ref=labels_ref,
+        max_labels=max_labels,
+        both_directions=both_directions,
+        n_jobs=n_jobs,
+        progress=progress,
+    )
+    good, effort = motion_effort(
+        closed_grasps(evals),
+        inputs.store,
+        task,
+        arm,
+        effort_top=effort_top,
+        twc_ref=twc_ref,
+        tms_ref=tms_ref,
+    )
+    grasps = planned_grasps(
+        good, effort, inputs, task, rank=rank, top_n=top_n, weight=weight, threshold=threshold
+    )
     config = dict(object=object, hand=hand, task=task, grasp_type=grasp_type, planner=planner,
                   rank=rank, top_n=top_n, seed=seed, max_labels=max_labels,
                   both_directions=both_directions, budget=budget, arm=arm,
                   effort_top=effort_top, weight=weight, threshold=threshold,
-                  twc_samples=twc_samples, f_max=f_max, mu=mu, m=m, grid=grid.__dict__,
-                  twc_ref=twc_ref, tms_ref=tms_ref, labels_ref=labels_ref,
-                  support=None if ev.support is None
+                  twc_samples=twc_samples, f_max=inputs.f_max, mu=mu, m=m,
+                  grid=inputs.grid.__dict__, twc_ref=twc_ref, tms_ref=tms_ref,
+                  labels_ref=labels_ref, support=None if ev.support is None
                   else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip
-    return PlanResult(object, model.name, task, robot_type, planner, rank, grasps, evals,
-                      time.perf_counter() - t0, wrenches, config)  # fmt: skip
+    return PlanResult(object, inputs.hand.name, task, inputs.robot_type, planner, rank, grasps,
+                      evals, time.perf_counter() - t0, inputs.task_wrenches, config)  # fmt: skip
