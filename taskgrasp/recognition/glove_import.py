@@ -28,7 +28,7 @@ import pandas as pd
 import pyarrow as pa
 
 from taskgrasp.data.schemas import GLOVE_N_SENSORS, GLOVE_SENSORS, GRASP_TYPES
-from taskgrasp.recognition.glove_synth import GloveTrajectory, trajectories_to_table
+from taskgrasp.recognition.glove_table import GloveTrajectory, trajectories_to_table
 
 __all__ = ["GloveCsvOptions", "GloveImportError", "GloveImportResult", "import_glove_csv"]
 

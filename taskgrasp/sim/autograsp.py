@@ -339,62 +339,131 @@ class GraspResult:
 
 
 # ---------------------------------------------------------------------------- core
-def _place(rjs, body, cid, q, joints, pb_joints, free, target) -> None:
-    for k, j in enumerate(joints):
-        if free[k]:
-            q[j] = target[k]
-            rjs(body, pb_joints[k], float(target[k]), physicsClientId=cid)
+@dataclass(eq=False)
+class _Closing:
+    """One chain while it closes: its joints' place on the path, which links still move, and
+    the gap queries to the object and to the rest of the hand.
 
+    ``q`` is the hand's joint vector (rad), updated in place as the chain moves; ``others``
+    (with ``self_collision``) holds, per chain link, the pybullet links it may collide with.
+    """
 
-def _self_gaps(gcp, body, cid, link_ids, others, moving, query) -> list:
-    out = []
-    for i in moving:
-        rows = gcp(body, body, query, linkIndexA=link_ids[i], physicsClientId=cid)
-        allowed = others[i]
-        out.append(min((r[8] for r in rows if r[4] in allowed), default=query))
-    return out
+    pb: object
+    lh: LoadedHand
+    ob: int
+    ch: Chain
+    q0: np.ndarray
+    q: np.ndarray
+    tol: float
+    query: float
+    others: list | None = None
 
+    def __post_init__(self):
+        self.joints = list(self.ch.joints)
+        self.pb_joints = [int(self.lh._q_index[j]) for j in self.joints]
+        self.link_ids = [self.lh.link_index[n] for n in self.ch.links]
+        self.free = [True] * len(self.joints)
+        self.moving = list(range(len(self.ch.links)))
 
-def _bisect_self(
-    gcp,
-    rjs,
-    body,
-    ob,
-    cid,
-    q,
-    q0,
-    ch,
-    joints,
-    pb_joints,
-    free,
-    link_ids,
-    others,
-    moving,
-    lo,
-    hi,
-    tol,
-    query,
-):
-    """Largest ``s`` in ``[lo, hi]`` (bisection) where no moving link overlaps the hand."""
-    for _ in range(12):
-        mid = 0.5 * (lo + hi)
-        _place(rjs, body, cid, q, joints, pb_joints, free, ch.path(mid, q0))
-        g = min(_self_gaps(gcp, body, cid, link_ids, others, moving, query))
-        if g < -tol:
-            hi = mid
-        else:
-            lo = mid
-            if g <= tol:
-                break
-    _place(rjs, body, cid, q, joints, pb_joints, free, ch.path(lo, q0))
-    self_gaps = _self_gaps(gcp, body, cid, link_ids, others, moving, query)
-    gaps = []
-    for i in moving:
-        rows = gcp(body, ob, query, linkIndexA=link_ids[i], physicsClientId=cid)
-        gaps.append(min((r[8] for r in rows), default=query))
-    # the link that was overlapping now counts as touching
-    self_gaps = [min(x, tol) if x <= 2 * tol + 1e-3 else x for x in self_gaps]
-    return lo, self_gaps, gaps
+    def place(self, s: float) -> None:
+        """Move the chain's free joints to its path at ``s``."""
+        target = self.ch.path(s, self.q0)
+        rjs, body, cid = self.pb.resetJointState, self.lh.body, self.lh.cid
+        for k, j in enumerate(self.joints):
+            if self.free[k]:
+                self.q[j] = target[k]
+                rjs(body, self.pb_joints[k], float(target[k]), physicsClientId=cid)
+
+    def object_gaps(self) -> list:
+        """Gap (m) of each moving link to the object (``query`` when farther)."""
+        gcp, body, cid = self.pb.getClosestPoints, self.lh.body, self.lh.cid
+        out = []
+        for i in self.moving:
+            rows = gcp(body, self.ob, self.query, linkIndexA=self.link_ids[i], physicsClientId=cid)
+            out.append(min((r[8] for r in rows), default=self.query))
+        return out
+
+    def self_gaps(self) -> list:
+        """Gap (m) of each moving link to the hand links it may collide with."""
+        gcp, body, cid = self.pb.getClosestPoints, self.lh.body, self.lh.cid
+        out = []
+        for i in self.moving:
+            rows = gcp(body, body, self.query, linkIndexA=self.link_ids[i], physicsClientId=cid)
+            allowed = self.others[i]
+            out.append(min((r[8] for r in rows if r[4] in allowed), default=self.query))
+        return out
+
+    def bisect_self(self, lo: float, hi: float) -> tuple[float, list, list]:
+        """Largest ``s`` in ``[lo, hi]`` (bisection) where no moving link overlaps the hand;
+        returns it with the self gaps and object gaps there."""
+        tol = self.tol
+        for _ in range(12):
+            mid = 0.5 * (lo + hi)
+            self.place(mid)
+            g = min(self.self_gaps())
+            if g < -tol:
+                hi = mid
+            else:
+                lo = mid
+                if g <= tol:
+                    break
+        self.place(lo)
+        self_gaps = self.self_gaps()
+        gaps = self.object_gaps()
+        # the link that was overlapping now counts as touching
+        self_gaps = [min(x, tol) if x <= 2 * tol + 1e-3 else x for x in self_gaps]
+        return lo, self_gaps, gaps
+
+    def close(self, s: float, max_steps: int) -> tuple[str, int, str | None]:
+        """Close the chain from ``s`` by conservative advancement.
+
+        Returns
+        -------
+        reason : str
+            Why it stopped: ``contact``, ``self_collision``, ``limit`` or ``max_steps``.
+        steps : int
+            Iterations spent (a bisection counts one more).
+        breakaway : str or None
+            The first link that touched while links distal to it kept closing.
+        """
+        ch, tol, half_tol = self.ch, self.tol, 0.5 * self.tol
+        steps, breakaway, s_prev = 0, None, s
+        for _ in range(max_steps):
+            steps += 1
+            self.place(s)
+            gaps, self_gaps = self.object_gaps(), []
+            if self.others is not None:
+                self_gaps = self.self_gaps()
+                if min(self_gaps) < -tol:  # went into another link: bisect back
+                    s, self_gaps, gaps = self.bisect_self(s_prev, s)
+                    steps += 1
+            moving = self.moving
+            blocked = [g <= tol for g in self_gaps] or [False] * len(moving)
+            touching = [i for i, g, b in zip(moving, gaps, blocked, strict=True) if g <= tol or b]
+            if touching:
+                last = max(touching)  # the most distal touching link
+                for k in range(ch.link_joint[last] + 1):
+                    self.free[k] = False
+                hit_self = blocked[moving.index(last)] and gaps[moving.index(last)] > tol
+                self.moving = [i for i in moving if i > last and self.free[ch.link_joint[i]]]
+                if not self.moving:
+                    return ("self_collision" if hit_self else "contact"), steps, breakaway
+                breakaway = breakaway or ch.links[last]
+                continue
+            if s >= 1.0:
+                return "limit", steps, breakaway
+            ds = np.inf
+            for n, (i, g) in enumerate(zip(moving, gaps, strict=True)):
+                room = g - half_tol
+                if self_gaps:  # conservative on the hand too, but at least SELF_STEP of motion
+                    room = min(room, max(self_gaps[n] - half_tol, SELF_STEP))
+                v = sum(
+                    ch.radius[i][k] * ch.rates[k] for k in range(len(self.joints)) if self.free[k]
+                )
+                ds = min(ds, room / max(v, 1e-12))
+            s_prev = s
+            s = min(1.0, s + max(ds, 1e-6))
+        return "max_steps", steps, breakaway
 
 
 def _self_pairs(pb, lh: LoadedHand, ch: Chain, tol: float, query: float) -> list:
@@ -515,77 +584,13 @@ def autograsp(
             ),
         )
     stopped, breakaway, steps = {}, {}, 0
-    body, cid, gcp, rjs = lh.body, lh.cid, pb.getClosestPoints, pb.resetJointState
-    half_tol = 0.5 * contact_tol
     for ch in chains:
-        s = ch.s_start(q0)
-        joints = list(ch.joints)
-        pb_joints = [int(lh._q_index[j]) for j in joints]
-        link_ids = [lh.link_index[n] for n in ch.links]
         others = _self_pairs(pb, lh, ch, contact_tol, query_dist) if self_collision else None
-        free = [True] * len(joints)
-        moving = list(range(len(ch.links)))
-        reason = "max_steps"
-        s_prev = s
-        for _ in range(max_steps):
-            steps += 1
-            _place(rjs, body, cid, q, joints, pb_joints, free, ch.path(s, q0))
-            gaps, self_gaps = [], []
-            for i in moving:
-                rows = gcp(body, ob, query_dist, linkIndexA=link_ids[i], physicsClientId=cid)
-                gaps.append(min((r[8] for r in rows), default=query_dist))
-            if others is not None:
-                self_gaps = _self_gaps(gcp, body, cid, link_ids, others, moving, query_dist)
-                if min(self_gaps) < -contact_tol:  # went into another link: bisect back
-                    s, self_gaps, gaps = _bisect_self(
-                        gcp,
-                        rjs,
-                        body,
-                        ob,
-                        cid,
-                        q,
-                        q0,
-                        ch,
-                        joints,
-                        pb_joints,
-                        free,
-                        link_ids,
-                        others,
-                        moving,
-                        s_prev,
-                        s,
-                        contact_tol,
-                        query_dist,
-                    )
-                    steps += 1
-            blocked = [g <= contact_tol for g in self_gaps] or [False] * len(moving)
-            touching = [
-                i for i, g, b in zip(moving, gaps, blocked, strict=True) if g <= contact_tol or b
-            ]
-            if touching:
-                last = max(touching)  # the most distal touching link
-                for k in range(ch.link_joint[last] + 1):
-                    free[k] = False
-                hit_self = blocked[moving.index(last)] and gaps[moving.index(last)] > contact_tol
-                moving = [i for i in moving if i > last and free[ch.link_joint[i]]]
-                if not moving:
-                    reason = "self_collision" if hit_self else "contact"
-                    break
-                breakaway.setdefault(ch.name, ch.links[last])
-                continue
-            if s >= 1.0:
-                reason = "limit"
-                break
-            ds = np.inf
-            for n, (i, g) in enumerate(zip(moving, gaps, strict=True)):
-                room = g - half_tol
-                if self_gaps:  # conservative on the hand too, but at least SELF_STEP of motion
-                    room = min(room, max(self_gaps[n] - half_tol, SELF_STEP))
-                v = sum(ch.radius[i][k] * ch.rates[k] for k in range(len(joints)) if free[k])
-                ds = min(ds, room / max(v, 1e-12))
-            s_prev = s
-            s = min(1.0, s + max(ds, 1e-6))
-        stopped[ch.name] = reason
+        closing = _Closing(pb, lh, ob, ch, q0, q, contact_tol, query_dist, others)
+        stopped[ch.name], n, broke = closing.close(ch.s_start(q0), max_steps)
+        steps += n
+        if broke is not None:
+            breakaway[ch.name] = broke
     rows = pb.getClosestPoints(lh.body, ob, contact_tol, physicsClientId=lh.cid)
     tips = {hand.frame_map[f].link for f in hand.fingertip_frames}
     contacts = contacts_from_closest_points(rows, lh.link_names, hand.palm_links, tips)

@@ -20,9 +20,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import trimesh
-from trimesh.transformations import rotation_matrix, translation_matrix
 
+from . import shapes
 from .model import ObjectModel, make_object_model
+from .shapes import Box
 
 YCB_CITATION = (
     "YCB object set published mass (Calli et al. 2015, as listed in shared/reference/MODELS.md)"
@@ -94,8 +95,6 @@ TABLE4_NUMBERS: dict[str, tuple[int, ...]] = {
 TASK_TOOLS: tuple[str, ...] = ("pencil", "computer_mouse", "power_adapter", "tote_tool", "plate")
 PRIMITIVES: tuple[str, ...] = ("sphere", "box", "cylinder", "torus", "cone")
 
-Box = tuple[tuple[float, float, float], tuple[float, float, float]]
-
 
 @dataclass
 class Built:
@@ -107,127 +106,13 @@ class Built:
     regions: dict[str, Box] = field(default_factory=dict)
 
 
-# ---------------------------------------------------------------- geometry helpers
-def _at(x: float = 0.0, y: float = 0.0, z: float = 0.0) -> np.ndarray:
-    return translation_matrix((x, y, z))
-
-
-_AXIS_ROT = {
-    "x": rotation_matrix(np.pi / 2, (0, 1, 0)),
-    "y": rotation_matrix(-np.pi / 2, (1, 0, 0)),
-    "z": np.eye(4),
-}
-
-
-def _cylinder(r, length, axis="z", centre=(0, 0, 0), sections=48) -> trimesh.Trimesh:
-    return trimesh.creation.cylinder(
-        radius=r, height=length, sections=sections, transform=_at(*centre) @ _AXIS_ROT[axis]
-    )
-
-
-def _box(extents, centre=(0, 0, 0)) -> trimesh.Trimesh:
-    return trimesh.creation.box(extents=extents, transform=_at(*centre))
-
-
-def _ellipsoid(radii, centre=(0, 0, 0), subdivisions=3) -> trimesh.Trimesh:
-    m = trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
-    m.apply_scale(radii)
-    m.apply_translation(centre)
-    return m
-
-
-def _hull(points) -> trimesh.Trimesh:
-    return trimesh.Trimesh(np.asarray(points, dtype=float)).convex_hull
-
-
-def _union(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
-    if len(meshes) == 1:
-        return meshes[0]
-    return trimesh.boolean.union(meshes, engine="manifold")
-
-
-def _revolve(profile, sections=64) -> trimesh.Trimesh:
-    """Solid of revolution about z of a closed (r, z) profile starting and ending on the axis."""
-    m = trimesh.creation.revolve(np.asarray(profile, dtype=float), sections=sections)
-    if m.volume < 0:
-        m.invert()
-    return m
-
-
-def _revolved_shell(outer, inner, sections=64, part_sections=16):
-    """A wall of revolution between an outer and an inner (r, z) polyline, both from the axis.
-
-    Returns the solid and its convex parts (hulls of wedge slices of each wall segment).
-    """
-    outer, inner = np.asarray(outer, float), np.asarray(inner, float)
-    profile = np.vstack([outer, inner[::-1]])
-    mesh = _revolve(profile, sections)
-    parts = []
-    angles = np.linspace(0, 2 * np.pi, part_sections + 1)
-    for j in range(len(outer) - 1):
-        ring = np.vstack([outer[j : j + 2], inner[j : j + 2]])
-        for a0, a1 in zip(angles[:-1], angles[1:], strict=True):
-            pts = [(r * np.cos(a), r * np.sin(a), z) for a in (a0, a1) for r, z in ring]
-            parts.append(_hull(pts))
-    return mesh, parts
-
-
-def _tube(centreline, radii, binormal, sections=24, rings_per_part=3):
-    """A closed tube along a planar polyline (n, 3) with radius (n,), capped at both ends."""
-    c = np.asarray(centreline, float)
-    r = np.broadcast_to(np.asarray(radii, float), (len(c),))
-    b = np.asarray(binormal, float) / np.linalg.norm(binormal)
-    t = np.gradient(c, axis=0)
-    t /= np.linalg.norm(t, axis=1, keepdims=True)
-    n = np.cross(b, t)
-    theta = np.linspace(0, 2 * np.pi, sections, endpoint=False)
-    rings = c[:, None, :] + r[:, None, None] * (
-        np.cos(theta)[None, :, None] * n[:, None, :] + np.sin(theta)[None, :, None] * b
-    )
-    verts = np.vstack([rings.reshape(-1, 3), c[0], c[-1]])
-    faces = []
-    m = sections
-    for i in range(len(c) - 1):
-        for k in range(m):
-            a, bb = i * m + k, i * m + (k + 1) % m
-            cc, d = a + m, bb + m
-            faces += [(a, bb, d), (a, d, cc)]
-    s0, s1 = len(verts) - 2, len(verts) - 1
-    last = (len(c) - 1) * m
-    for k in range(m):
-        faces.append((s0, (k + 1) % m, k))
-        faces.append((s1, last + k, last + (k + 1) % m))
-    mesh = trimesh.Trimesh(verts, np.array(faces), process=True)
-    if mesh.volume < 0:
-        mesh.invert()
-    parts = [
-        _hull(rings[i : i + rings_per_part + 1].reshape(-1, 3))
-        for i in range(0, len(c) - 1, rings_per_part)
-    ]
-    return mesh, parts
-
-
-def _arc(radius, a0, a1, n, centre=(0, 0, 0), plane="xz"):
-    a = np.linspace(a0, a1, n)
-    pts = np.zeros((n, 3))
-    i, j = {"xz": (0, 2), "xy": (0, 1), "yz": (1, 2)}[plane]
-    pts[:, i] = radius * np.cos(a)
-    pts[:, j] = radius * np.sin(a)
-    return pts + np.asarray(centre)
-
-
-def _bounds(mesh: trimesh.Trimesh, pad: float = 1e-3) -> Box:
-    lo, hi = mesh.bounds
-    return tuple(lo - pad), tuple(hi + pad)
-
-
 # ---------------------------------------------------------------- daily objects (Table 4)
 def _banana() -> Built:
     u = np.linspace(0, 1, 41)
     angle = -0.95 + 1.9 * u  # arc of radius 0.10 m: centreline length 0.19 m
     line = np.stack([0.10 * np.sin(angle), np.zeros_like(u), -0.10 * np.cos(angle)], axis=1)
     radii = 0.004 + 0.014 * np.sin(np.pi * u) ** 0.6
-    mesh, parts = _tube(line, radii, (0, 1, 0))
+    mesh, parts = shapes.tube(line, radii, (0, 1, 0))
     return Built(
         mesh, parts, "curved tube, centreline arc r 0.10 m x 1.9 rad (0.19 m), max dia 0.036 m"
     )
@@ -238,10 +123,10 @@ def _beer_bottle() -> Built:
         (0, 0), (0.031, 0), (0.031, 0.150), (0.027, 0.168), (0.015, 0.190),
         (0.0125, 0.215), (0.0135, 0.218), (0.0135, 0.225), (0, 0.225),
     ]  # fmt: skip
-    mesh = _revolve(profile)
-    body = _cylinder(0.031, 0.150, centre=(0, 0, 0.075), sections=64)
-    parts = [body, _revolve(profile[2:5] + [(0, 0.190), (0, 0.150)], 32),
-             _cylinder(0.0135, 0.035, centre=(0, 0, 0.2075), sections=32)]  # fmt: skip
+    mesh = shapes.revolve(profile)
+    body = shapes.cylinder(0.031, 0.150, centre=(0, 0, 0.075), sections=64)
+    parts = [body, shapes.revolve(profile[2:5] + [(0, 0.190), (0, 0.150)], 32),
+             shapes.cylinder(0.0135, 0.035, centre=(0, 0, 0.2075), sections=32)]  # fmt: skip
     return Built(
         mesh,
         [p.convex_hull for p in parts],
@@ -254,14 +139,14 @@ def _beer_bottle() -> Built:
 def _square_bowl() -> Built:
     w, h, t = 0.16, 0.06, 0.005
     blocks = [
-        _box((w, w, t), (0, 0, t / 2)),
-        _box((t, w, h), ((w - t) / 2, 0, h / 2)),
-        _box((t, w, h), (-(w - t) / 2, 0, h / 2)),
-        _box((w - 2 * t, t, h), (0, (w - t) / 2, h / 2)),
-        _box((w - 2 * t, t, h), (0, -(w - t) / 2, h / 2)),
+        shapes.box((w, w, t), (0, 0, t / 2)),
+        shapes.box((t, w, h), ((w - t) / 2, 0, h / 2)),
+        shapes.box((t, w, h), (-(w - t) / 2, 0, h / 2)),
+        shapes.box((w - 2 * t, t, h), (0, (w - t) / 2, h / 2)),
+        shapes.box((w - 2 * t, t, h), (0, -(w - t) / 2, h / 2)),
     ]
     return Built(
-        _union(blocks),
+        shapes.union(blocks),
         blocks,
         "square bowl 0.16 x 0.16 x 0.06 m, walls and floor 5 mm",
         {"rim": ((-0.081, -0.081, h - 0.012), (0.081, 0.081, h + 0.001))},
@@ -271,11 +156,11 @@ def _square_bowl() -> Built:
 def _bucket() -> Built:
     outer = [(0, 0), (0.110, 0), (0.140, 0.250)]
     inner = [(0, 0.003), (0.1072, 0.003), (0.137, 0.250)]
-    body, parts = _revolved_shell(outer, inner)
-    line = _arc(0.1385, -0.08, np.pi + 0.08, 49, centre=(0, 0, 0.250))
-    handle, hparts = _tube(line, 0.003, (0, 1, 0), sections=16)
+    body, parts = shapes.revolved_shell(outer, inner)
+    line = shapes.arc(0.1385, -0.08, np.pi + 0.08, 49, centre=(0, 0, 0.250))
+    handle, hparts = shapes.tube(line, 0.003, (0, 1, 0), sections=16)
     return Built(
-        _union([body, handle]),
+        shapes.union([body, handle]),
         parts + hparts,
         "bucket: frustum dia 0.22 -> 0.28 m, height 0.25 m, wall 3 mm, wire handle r 0.139 m",
         {"handle": ((-0.05, -0.005, 0.36), (0.05, 0.005, 0.395)),
@@ -285,29 +170,29 @@ def _bucket() -> Built:
 
 def _clothes_iron() -> Built:
     poly = np.array([(-0.12, -0.055), (0.06, -0.055), (0.13, 0.0), (0.06, 0.055), (-0.12, 0.055)])
-    sole = _hull([(x, y, z) for x, y in poly for z in (0.0, 0.025)])
-    body = _hull(
+    sole = shapes.hull([(x, y, z) for x, y in poly for z in (0.0, 0.025)])
+    body = shapes.hull(
         [(0.85 * x, 0.85 * y, 0.025) for x, y in poly]
         + [(0.6 * x - 0.02, 0.6 * y, 0.07) for x, y in poly]
     )
-    grip = _box((0.14, 0.026, 0.026), (-0.02, 0, 0.135))
-    post_f = _box((0.025, 0.022, 0.08), (0.04, 0, 0.1))
-    post_r = _box((0.025, 0.022, 0.08), (-0.08, 0, 0.1))
+    grip = shapes.box((0.14, 0.026, 0.026), (-0.02, 0, 0.135))
+    post_f = shapes.box((0.025, 0.022, 0.08), (0.04, 0, 0.1))
+    post_r = shapes.box((0.025, 0.022, 0.08), (-0.08, 0, 0.1))
     blocks = [sole, body, grip, post_f, post_r]
     return Built(
-        _union(blocks),
+        shapes.union(blocks),
         blocks,
         "iron: pointed sole 0.25 x 0.11 x 0.025 m, housing to 0.07 m, grip bar 0.14 m at 0.135 m",
-        {"handle": _bounds(grip)},
+        {"handle": shapes.bounds(grip)},
     )
 
 
 def _headphones() -> Built:
-    line = _arc(0.085, -0.35, np.pi + 0.35, 41)
-    band, bparts = _tube(line, 0.010, (0, 1, 0), sections=20)
-    cups = [_cylinder(0.040, 0.030, "x", (s * 0.085, 0, -0.035), 48) for s in (1, -1)]
+    line = shapes.arc(0.085, -0.35, np.pi + 0.35, 41)
+    band, bparts = shapes.tube(line, 0.010, (0, 1, 0), sections=20)
+    cups = [shapes.cylinder(0.040, 0.030, "x", (s * 0.085, 0, -0.035), 48) for s in (1, -1)]
     return Built(
-        _union([band, *cups]),
+        shapes.union([band, *cups]),
         bparts + cups,
         "headphones: band arc r 0.085 m, tube dia 0.02 m; ear cups dia 0.08 x 0.03 m",
         {"band": ((-0.06, -0.011, 0.055), (0.06, 0.011, 0.096)),
@@ -316,21 +201,21 @@ def _headphones() -> Built:
 
 
 def _hair_brush() -> Built:
-    handle = _cylinder(0.013, 0.14, "x", (-0.06, 0, 0), 32)
-    head = _ellipsoid((0.05, 0.035, 0.014), (0.05, 0, 0))
+    handle = shapes.cylinder(0.013, 0.14, "x", (-0.06, 0, 0), 32)
+    head = shapes.ellipsoid((0.05, 0.035, 0.014), (0.05, 0, 0))
     return Built(
-        _union([handle, head]),
+        shapes.union([handle, head]),
         [handle, head],
         "hair brush: handle dia 0.026 x 0.14 m, ellipsoid head 0.10 x 0.07 x 0.028 m",
-        {"handle": _bounds(_box((0.12, 0.03, 0.03), (-0.07, 0, 0)))},
+        {"handle": shapes.bounds(shapes.box((0.12, 0.03, 0.03), (-0.07, 0, 0)))},
     )
 
 
 def _hammer() -> Built:
-    handle = _cylinder(0.015, 0.30, "x", (0.15, 0, 0), 32)
-    head = _box((0.03, 0.13, 0.03), (0.30, 0.01, 0))
+    handle = shapes.cylinder(0.015, 0.30, "x", (0.15, 0, 0), 32)
+    head = shapes.box((0.03, 0.13, 0.03), (0.30, 0.01, 0))
     return Built(
-        _union([handle, head]),
+        shapes.union([handle, head]),
         [handle, head],
         "hammer: handle dia 0.030 x 0.30 m, head 0.13 x 0.03 x 0.03 m",
         {"handle": ((0.0, -0.016, -0.016), (0.24, 0.016, 0.016))},
@@ -338,29 +223,29 @@ def _hammer() -> Built:
 
 
 def _kitchen_knife() -> Built:
-    handle = _box((0.10, 0.020, 0.016), (-0.05, 0, 0))
-    blade = _hull(
+    handle = shapes.box((0.10, 0.020, 0.016), (-0.05, 0, 0))
+    blade = shapes.hull(
         [(x, y, z) for x, y in ((0.0, -0.010), (0.0, 0.011)) for z in (-0.00075, 0.00075)]
         + [(0.09, -0.006, z) for z in (-0.0005, 0.0005)]
         + [(0.115, 0.010, z) for z in (-0.0003, 0.0003)]
         + [(0.09, 0.011, z) for z in (-0.0005, 0.0005)]
     )
     return Built(
-        _union([handle, blade]),
+        shapes.union([handle, blade]),
         [handle, blade],
         "knife: handle 0.10 x 0.020 x 0.016 m, blade 0.115 x 0.021 m x 1.5 mm (0.215 m total)",
-        {"handle": _bounds(handle)},
+        {"handle": shapes.bounds(handle)},
     )
 
 
 def _mug() -> Built:
     outer = [(0, 0), (0.040, 0), (0.040, 0.082)]
     inner = [(0, 0.006), (0.036, 0.006), (0.036, 0.082)]
-    body, parts = _revolved_shell(outer, inner)
-    line = _arc(0.026, -np.pi / 2 - 0.1, np.pi / 2 + 0.1, 31, centre=(0.040, 0, 0.041))
-    handle, hparts = _tube(line, 0.005, (0, 1, 0), sections=16)
+    body, parts = shapes.revolved_shell(outer, inner)
+    line = shapes.arc(0.026, -np.pi / 2 - 0.1, np.pi / 2 + 0.1, 31, centre=(0.040, 0, 0.041))
+    handle, hparts = shapes.tube(line, 0.005, (0, 1, 0), sections=16)
     return Built(
-        _union([body, handle]),
+        shapes.union([body, handle]),
         parts + hparts,
         "mug: dia 0.080 x 0.082 m, wall 4 mm, ring handle r 0.026 m, wire dia 0.010 m",
         {"handle": ((0.052, -0.006, 0.01), (0.072, 0.006, 0.072)),
@@ -371,27 +256,27 @@ def _mug() -> Built:
 def _dust_pan() -> Built:
     t, w, d, h = 0.002, 0.24, 0.22, 0.05
     blocks = [
-        _box((d, w, t), (0, 0, t / 2)),
-        _box((t, w, h), (-d / 2 + t / 2, 0, h / 2)),
-        _box((d, t, h), (0, w / 2 - t / 2, h / 2)),
-        _box((d, t, h), (0, -w / 2 + t / 2, h / 2)),
+        shapes.box((d, w, t), (0, 0, t / 2)),
+        shapes.box((t, w, h), (-d / 2 + t / 2, 0, h / 2)),
+        shapes.box((d, t, h), (0, w / 2 - t / 2, h / 2)),
+        shapes.box((d, t, h), (0, -w / 2 + t / 2, h / 2)),
     ]
-    handle = _cylinder(0.012, 0.15, "x", (-d / 2 - 0.07, 0, 0.03), 32)
+    handle = shapes.cylinder(0.012, 0.15, "x", (-d / 2 - 0.07, 0, 0.03), 32)
     return Built(
-        _union([*blocks, handle]),
+        shapes.union([*blocks, handle]),
         [*blocks, handle],
         "dust pan: floor 0.22 x 0.24 m, walls 0.05 m, 2 mm; handle dia 0.024 x 0.15 m",
-        {"handle": _bounds(_cylinder(0.012, 0.13, "x", (-d / 2 - 0.08, 0, 0.03)))},
+        {"handle": shapes.bounds(shapes.cylinder(0.012, 0.13, "x", (-d / 2 - 0.08, 0, 0.03)))},
     )
 
 
 def _frying_pan() -> Built:
     outer = [(0, 0), (0.115, 0), (0.130, 0.045)]
     inner = [(0, 0.004), (0.1115, 0.004), (0.126, 0.045)]
-    body, parts = _revolved_shell(outer, inner)
-    handle = _box((0.20, 0.030, 0.015), (0.225, 0, 0.035))
+    body, parts = shapes.revolved_shell(outer, inner)
+    handle = shapes.box((0.20, 0.030, 0.015), (0.225, 0, 0.035))
     return Built(
-        _union([body, handle]),
+        shapes.union([body, handle]),
         [*parts, handle],
         "frying pan: dia 0.26 m, depth 0.045 m, 4 mm; handle 0.20 x 0.030 x 0.015 m",
         {"handle": ((0.15, -0.016, 0.026), (0.326, 0.016, 0.044))},
@@ -399,25 +284,25 @@ def _frying_pan() -> Built:
 
 
 def _screwdriver() -> Built:
-    handle = _cylinder(0.016, 0.10, "x", (-0.05, 0, 0), 32)
-    shaft = _cylinder(0.003, 0.122, "x", (0.056, 0, 0), 16)
+    handle = shapes.cylinder(0.016, 0.10, "x", (-0.05, 0, 0), 32)
+    shaft = shapes.cylinder(0.003, 0.122, "x", (0.056, 0, 0), 16)
     return Built(
-        _union([handle, shaft]),
+        shapes.union([handle, shaft]),
         [handle, shaft],
         "screwdriver: handle dia 0.032 x 0.10 m, shaft dia 0.006 x 0.117 m",
-        {"handle": _bounds(handle)},
+        {"handle": shapes.bounds(handle)},
     )
 
 
 def _telephone_handset() -> Built:
-    bar = _box((0.13, 0.035, 0.025), (0, 0, 0))
-    ear = _box((0.05, 0.05, 0.035), (0.085, 0, 0.01))
-    mouth = _box((0.05, 0.05, 0.035), (-0.085, 0, 0.01))
+    bar = shapes.box((0.13, 0.035, 0.025), (0, 0, 0))
+    ear = shapes.box((0.05, 0.05, 0.035), (0.085, 0, 0.01))
+    mouth = shapes.box((0.05, 0.05, 0.035), (-0.085, 0, 0.01))
     return Built(
-        _union([bar, ear, mouth]),
+        shapes.union([bar, ear, mouth]),
         [bar, ear, mouth],
         "handset: grip 0.13 x 0.035 x 0.025 m, ear/mouth pieces 0.05 x 0.05 x 0.035 m (0.22 m)",
-        {"handle": _bounds(_box((0.11, 0.035, 0.025)))},
+        {"handle": shapes.bounds(shapes.box((0.11, 0.035, 0.025)))},
     )
 
 
@@ -426,9 +311,9 @@ def _light_bulb() -> Built:
     arc = [(0.03 * np.cos(t), 0.078 + 0.03 * np.sin(t)) for t in a]
     profile = [(0, 0), (0.006, 0), (0.013, 0.004), (0.013, 0.028), *arc]
     profile[-1] = (0.0, 0.108)
-    mesh = _revolve(profile)
-    base = _revolve([(0, 0), (0.006, 0), (0.013, 0.004), (0.013, 0.028), (0, 0.028)], 32)
-    glass = _revolve([(0, 0.028), (0.013, 0.028), *arc[:-1], (0, 0.108)], 32)
+    mesh = shapes.revolve(profile)
+    base = shapes.revolve([(0, 0), (0.006, 0), (0.013, 0.004), (0.013, 0.028), (0, 0.028)], 32)
+    glass = shapes.revolve([(0, 0.028), (0.013, 0.028), *arc[:-1], (0, 0.108)], 32)
     return Built(
         mesh,
         [base.convex_hull, glass.convex_hull],
@@ -440,7 +325,7 @@ def _light_bulb() -> Built:
 def _cup() -> Built:
     outer = [(0, 0), (0.028, 0), (0.040, 0.095)]
     inner = [(0, 0.0015), (0.0267, 0.0015), (0.0385, 0.095)]
-    mesh, parts = _revolved_shell(outer, inner)
+    mesh, parts = shapes.revolved_shell(outer, inner)
     return Built(
         mesh,
         parts,
@@ -450,12 +335,12 @@ def _cup() -> Built:
 
 
 def _power_drill() -> Built:
-    motor = _cylinder(0.032, 0.17, "x", (0.0, 0, 0.16), 48)
-    chuck = _cylinder(0.018, 0.045, "x", (0.105, 0, 0.16), 32)
-    grip = _box((0.045, 0.036, 0.12), (-0.03, 0, 0.09))
-    battery = _box((0.11, 0.065, 0.04), (-0.02, 0, 0.02))
+    motor = shapes.cylinder(0.032, 0.17, "x", (0.0, 0, 0.16), 48)
+    chuck = shapes.cylinder(0.018, 0.045, "x", (0.105, 0, 0.16), 32)
+    grip = shapes.box((0.045, 0.036, 0.12), (-0.03, 0, 0.09))
+    battery = shapes.box((0.11, 0.065, 0.04), (-0.02, 0, 0.02))
     return Built(
-        _union([motor, chuck, grip, battery]),
+        shapes.union([motor, chuck, grip, battery]),
         [motor, chuck, grip, battery],
         "drill: housing dia 0.064 x 0.17 m, grip 0.045 x 0.036 x 0.12 m, battery 0.11 m",
         {"handle": ((-0.053, -0.019, 0.045), (-0.007, 0.019, 0.125))},
@@ -463,10 +348,10 @@ def _power_drill() -> Built:
 
 
 def _onion() -> Built:
-    bulb = _ellipsoid((0.035, 0.035, 0.032))
-    top = trimesh.creation.cone(0.008, 0.016, sections=24, transform=_at(0, 0, 0.029))
+    bulb = shapes.ellipsoid((0.035, 0.035, 0.032))
+    top = trimesh.creation.cone(0.008, 0.016, sections=24, transform=shapes.at(0, 0, 0.029))
     return Built(
-        _union([bulb, top]),
+        shapes.union([bulb, top]),
         [bulb, top],
         "onion: ellipsoid dia 0.070 x 0.064 m with a 0.016 m neck",
         {"bulb": ((-0.036, -0.036, -0.033), (0.036, 0.036, 0.02))},
@@ -474,24 +359,24 @@ def _onion() -> Built:
 
 
 def _spoon() -> Built:
-    handle = _box((0.135, 0.012, 0.003), (-0.0675, 0, 0))
-    bowl = _ellipsoid((0.030, 0.020, 0.006), (0.028, 0, 0))
+    handle = shapes.box((0.135, 0.012, 0.003), (-0.0675, 0, 0))
+    bowl = shapes.ellipsoid((0.030, 0.020, 0.006), (0.028, 0, 0))
     return Built(
-        _union([handle, bowl]),
+        shapes.union([handle, bowl]),
         [handle, bowl],
         "spoon: handle 0.135 x 0.012 x 0.003 m, bowl 0.060 x 0.040 x 0.012 m",
-        {"handle": _bounds(_box((0.125, 0.012, 0.003), (-0.0725, 0, 0)))},
+        {"handle": shapes.bounds(shapes.box((0.125, 0.012, 0.003), (-0.0725, 0, 0)))},
     )
 
 
 # ---------------------------------------------------------------- task tools
 def _pencil() -> Built:
-    body = _cylinder(0.0037, 0.160, "x", (0, 0, 0), 6)
+    body = shapes.cylinder(0.0037, 0.160, "x", (0, 0, 0), 6)
     tip = trimesh.creation.cone(
-        0.0037, 0.016, sections=6, transform=_at(0.080, 0, 0) @ _AXIS_ROT["x"]
+        0.0037, 0.016, sections=6, transform=shapes.at(0.080, 0, 0) @ shapes.AXIS_ROT["x"]
     )
     return Built(
-        _union([body, tip]),
+        shapes.union([body, tip]),
         [body, tip],
         "pencil: hexagonal, across corners 0.0074 m, body 0.16 m + 0.016 m tip",
         {"body": ((-0.08, -0.004, -0.004), (0.07, 0.004, 0.004))},
@@ -499,8 +384,8 @@ def _pencil() -> Built:
 
 
 def _computer_mouse() -> Built:
-    shell = _ellipsoid((0.055, 0.031, 0.028), (0, 0, 0.0))
-    cut = _box((0.12, 0.07, 0.04), (0, 0, 0.015))
+    shell = shapes.ellipsoid((0.055, 0.031, 0.028), (0, 0, 0.0))
+    cut = shapes.box((0.12, 0.07, 0.04), (0, 0, 0.015))
     mesh = trimesh.boolean.intersection([shell, cut], engine="manifold")
     return Built(
         mesh,
@@ -511,30 +396,30 @@ def _computer_mouse() -> Built:
 
 
 def _power_adapter() -> Built:
-    case = _box((0.065, 0.045, 0.030))
-    prongs = [_box((0.018, 0.0015, 0.0065), (0.0415, s * 0.0063, 0)) for s in (1, -1)]
+    case = shapes.box((0.065, 0.045, 0.030))
+    prongs = [shapes.box((0.018, 0.0015, 0.0065), (0.0415, s * 0.0063, 0)) for s in (1, -1)]
     return Built(
-        _union([case, *prongs]),
+        shapes.union([case, *prongs]),
         [case, *prongs],
         "adapter: case 0.065 x 0.045 x 0.030 m, two prongs 0.016 m",
-        {"case": _bounds(case)},
+        {"case": shapes.bounds(case)},
     )
 
 
 def _tote_tool() -> Built:
     lx, ly, h, t = 0.36, 0.22, 0.10, 0.005
     blocks = [
-        _box((lx, ly, t), (0, 0, t / 2)),
-        _box((t, ly, h), ((lx - t) / 2, 0, h / 2)),
-        _box((t, ly, h), (-(lx - t) / 2, 0, h / 2)),
-        _box((lx - 2 * t, t, h), (0, (ly - t) / 2, h / 2)),
-        _box((lx - 2 * t, t, h), (0, -(ly - t) / 2, h / 2)),
-        _box((lx - 2 * t, t, h), (0, 0, h / 2)),  # divider under the handle
+        shapes.box((lx, ly, t), (0, 0, t / 2)),
+        shapes.box((t, ly, h), ((lx - t) / 2, 0, h / 2)),
+        shapes.box((t, ly, h), (-(lx - t) / 2, 0, h / 2)),
+        shapes.box((lx - 2 * t, t, h), (0, (ly - t) / 2, h / 2)),
+        shapes.box((lx - 2 * t, t, h), (0, -(ly - t) / 2, h / 2)),
+        shapes.box((lx - 2 * t, t, h), (0, 0, h / 2)),  # divider under the handle
     ]
-    posts = [_box((0.012, 0.03, 0.115), (s * 0.16, 0, 0.1475)) for s in (1, -1)]
-    bar = _cylinder(0.0125, 0.31, "x", (0, 0, 0.195), 48)
+    posts = [shapes.box((0.012, 0.03, 0.115), (s * 0.16, 0, 0.1475)) for s in (1, -1)]
+    bar = shapes.cylinder(0.0125, 0.31, "x", (0, 0, 0.195), 48)
     return Built(
-        _union([*blocks, *posts, bar]),
+        shapes.union([*blocks, *posts, bar]),
         [*blocks, *posts, bar],
         "tote: tray 0.36 x 0.22 x 0.10 m, 5 mm walls, divider; handle bar dia 0.025 x 0.30 m "
         "at 0.195 m on two posts",
@@ -547,7 +432,7 @@ def _plate() -> Built:
     # 4-4.5 mm ceramic wall; 12 wedges per wall segment keep the convex parts few (pybullet)
     outer = [(0, 0), (0.060, 0), (0.105, 0.010), (0.130, 0.015)]
     inner = [(0, 0.004), (0.0585, 0.004), (0.1035, 0.0143), (0.130, 0.019)]
-    mesh, parts = _revolved_shell(outer, inner, part_sections=12)
+    mesh, parts = shapes.revolved_shell(outer, inner, part_sections=12)
     return Built(
         mesh,
         parts,
@@ -559,24 +444,24 @@ def _plate() -> Built:
 # ---------------------------------------------------------------- robustness primitives
 def _sphere() -> Built:
     m = trimesh.creation.icosphere(subdivisions=4, radius=0.04)
-    return Built(m, [m], "sphere r 0.04 m", {"all": _bounds(m)})
+    return Built(m, [m], "sphere r 0.04 m", {"all": shapes.bounds(m)})
 
 
 def _box_primitive() -> Built:
-    m = _box((0.08, 0.06, 0.04))
-    return Built(m, [m], "box 0.08 x 0.06 x 0.04 m", {"all": _bounds(m)})
+    m = shapes.box((0.08, 0.06, 0.04))
+    return Built(m, [m], "box 0.08 x 0.06 x 0.04 m", {"all": shapes.bounds(m)})
 
 
 def _cylinder_primitive() -> Built:
-    m = _cylinder(0.03, 0.10, sections=128)
-    return Built(m, [m], "cylinder r 0.03 m, height 0.10 m", {"all": _bounds(m)})
+    m = shapes.cylinder(0.03, 0.10, sections=128)
+    return Built(m, [m], "cylinder r 0.03 m, height 0.10 m", {"all": shapes.bounds(m)})
 
 
 def _torus() -> Built:
     m = trimesh.creation.torus(0.05, 0.015, major_sections=128, minor_sections=48)
-    line = _arc(0.05, 0, 2 * np.pi, 33, plane="xy")
-    parts = [_hull(np.vstack([_ring(p) for p in line[i : i + 2]])) for i in range(32)]
-    return Built(m, parts, "torus R 0.05 m, r 0.015 m", {"all": _bounds(m)})
+    line = shapes.arc(0.05, 0, 2 * np.pi, 33, plane="xy")
+    parts = [shapes.hull(np.vstack([_ring(p) for p in line[i : i + 2]])) for i in range(32)]
+    return Built(m, parts, "torus R 0.05 m, r 0.015 m", {"all": shapes.bounds(m)})
 
 
 def _ring(p, r=0.015, n=16):
@@ -587,7 +472,7 @@ def _ring(p, r=0.015, n=16):
 
 def _cone() -> Built:
     m = trimesh.creation.cone(0.04, 0.10, sections=128)
-    return Built(m, [m], "cone r 0.04 m, height 0.10 m (base at z = 0)", {"all": _bounds(m)})
+    return Built(m, [m], "cone r 0.04 m, height 0.10 m (base at z = 0)", {"all": shapes.bounds(m)})
 
 
 #: Builders by object name (design frame).
