@@ -1,1 +1,1 @@
-"""Versioned dataset store: schemas, manifests, build, verify, load."""
+"""Versioned dataset store: schemas, manifests, recipes, build, verify, load."""

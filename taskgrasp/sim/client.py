@@ -14,7 +14,8 @@ with identity orientation, so **world coordinates are object-frame coordinates**
   points are measured on the true surface. A single part whose vertices all lie on a sphere
   is simulated as the exact sphere (:func:`sphere_radius`).
 
-pybullet is imported here and in nowhere but ``taskgrasp.sim`` (DESIGN.md).
+pybullet is imported only by ``taskgrasp.sim`` and ``taskgrasp.execution`` (the import contract,
+ARCHITECTURE.md).
 """
 
 from __future__ import annotations
