@@ -31,12 +31,7 @@ ALLOWED: dict[tuple[str, str], str] = {}
 # Hoist each import to the top of its file after merging, then delete its entry (the test
 # below fails on an entry that no longer matches anything) and finally this whole section.
 PENDING_HOIST: dict[tuple[str, str], str] = {
-    ("taskgrasp/planning/evaluate.py", "taskgrasp.wrench"): "k0, coverage_curve, errors",
     ("taskgrasp/sim/contacts.py", "taskgrasp.wrench"): "GraspWrenchSpace, DegenerateGraspError",
-    ("taskgrasp/planning/inputs.py", "taskgrasp.tasks.sampling"): "downsample",
-    ("taskgrasp/planning/inputs.py", "taskgrasp.tasks.twc"): "twc_arrays",
-    ("taskgrasp/planning/inputs.py", "taskgrasp.tasks.tms"): "task_motion",
-    ("taskgrasp/planning/inputs.py", "taskgrasp.models.arms"): "ARMS, Payload",
 }
 # -- end of the section to delete -----------------------------------------------------------
 

@@ -15,7 +15,11 @@ import numpy as np
 from taskgrasp import paths
 from taskgrasp.catalog import build_dataset, load_recipe
 from taskgrasp.data.errors import DatasetNotFoundError
+from taskgrasp.models.arms import ARMS, Payload
 from taskgrasp.models.objects.labels import ThumbLabels
+from taskgrasp.tasks.sampling import downsample
+from taskgrasp.tasks.tms import task_motion
+from taskgrasp.tasks.twc import twc_arrays
 
 from .evaluate import TaskWrenches
 from .thumb import PlanningInputError
@@ -91,9 +95,6 @@ def load_task(
     the library name the task must have been demonstrated with."""
     import pyarrow.compute as pc
 
-    from taskgrasp.tasks.sampling import downsample
-    from taskgrasp.tasks.twc import twc_arrays
-
     table, manifest = _table(store, "twc", ref)
     tasks = sorted(set(table["task"].to_pylist()))
     if task not in tasks:
@@ -117,8 +118,6 @@ def load_task(
 def load_task_motion(store, task: str, *, twc_ref: str | None = None, tms_ref: str | None = None):
     """The first demonstration of ``task`` as a TaskMotion (tms + twc datasets)."""
     import pyarrow.compute as pc
-
-    from taskgrasp.tasks.tms import task_motion
 
     tms, _ = _table(store, "tms", tms_ref)
     twc, _ = _table(store, "twc", twc_ref)
@@ -147,8 +146,6 @@ class ArmSetup:
 def load_arm(name: str) -> ArmSetup:
     """Read ``conf/arm/<name>.yaml`` (the same file the Hydra experiments use)."""
     from omegaconf import OmegaConf
-
-    from taskgrasp.models.arms import ARMS, Payload
 
     path = paths.conf_dir() / "arm" / f"{name}.yaml"
     if not path.is_file():
