@@ -67,7 +67,9 @@ class Contacts:
 
         ``char_length`` (m) is the torque scale (usually the object's
         ``characteristic_length``); ``kwargs`` go to ``GraspWrenchSpace.from_contacts``
-        (e.g. ``torsional_friction`` for soft-finger pads). Raises
+        (e.g. ``torsional_friction`` for soft-finger pads, ``phase`` (rad) to turn every
+        friction pyramid about its normal, ``tangents`` to fix each pyramid's first tangent
+        direction; :mod:`taskgrasp.wrench.cones`). Raises
         :class:`~taskgrasp.wrench.DegenerateGraspError` for too few / degenerate contacts.
         """
         from taskgrasp.wrench import GraspWrenchSpace

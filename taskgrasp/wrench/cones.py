@@ -5,10 +5,18 @@ coefficient ``mu`` admits the forces ``{f : |f_t| <= mu f_n}`` (dissertation eq.
 is linearised as an m-sided pyramid (eq. 4.3) whose edges are inscribed in the circular cone
 and have a **unit normal component**::
 
-    f_j = n + mu (cos(theta_j) t1 + sin(theta_j) t2),   theta_j = 2 pi j / m,  j = 0..m-1
+    f_j = n + mu (cos(theta_j) t1 + sin(theta_j) t2),   theta_j = phase + 2 pi j / m,  j = 0..m-1
 
 so ``f = sum_j alpha_j f_j`` with ``sum_j alpha_j = f_n``. The tangent basis ``(t1, t2, n)`` is
 right-handed; ``t1`` is either given or chosen by :func:`tangent_basis`'s deterministic rule.
+
+Orientation. Every edge lies on the cone's surface, so the pyramid is **inscribed**: it is a
+subset of the circular cone and contains the cone of coefficient ``mu cos(pi / m)``. Where its
+first edge points in the tangent plane is arbitrary; ``phase`` (radians, about the normal,
+from ``t1`` toward ``t2``; a scalar or one per contact) turns it. ``phase = 0`` (the default)
+gives exactly the edges of the unrotated pyramid (``theta + 0.0`` is ``theta`` bit for bit), and
+a phase of ``2 pi / m`` only permutes the edges. Pyramids of ``m`` and ``k m`` edges at the same
+phase are nested (the finer one contains every edge of the coarser one).
 
 The optional soft-finger extension adds torsional friction about the normal,
 ``|tau_n| <= gamma f_n`` (``gamma`` in metres), linearised by the two pure-torsion edges
@@ -22,7 +30,7 @@ import numpy as np
 from ._validate import friction, positive_int, unit_vectors
 from .errors import WrenchInputError
 
-__all__ = ["cone_edges_local", "friction_cone_edges", "tangent_basis"]
+__all__ = ["cone_edges_local", "friction_cone_edges", "pyramid_angles", "tangent_basis"]
 
 
 def tangent_basis(normals, tangents=None, *, normalize: bool = False):
@@ -75,7 +83,7 @@ def _tangent_basis(n: np.ndarray, tangents=None):
     return t1, t2
 
 
-def cone_edges_local(mu: float = 1.0, m: int = 8) -> np.ndarray:
+def cone_edges_local(mu: float = 1.0, m: int = 8, *, phase: float = 0.0) -> np.ndarray:
     """Pyramid edges in the contact frame ``(t1, t2, n)``.
 
     Parameters
@@ -84,20 +92,56 @@ def cone_edges_local(mu: float = 1.0, m: int = 8) -> np.ndarray:
         Coulomb friction coefficient, > 0.
     m : int
         Number of pyramid edges, >= 3.
+    phase : float
+        Angle of the first edge from ``t1`` toward ``t2``, radians.
 
     Returns
     -------
     ndarray, shape (m, 3)
-        ``(mu cos theta_j, mu sin theta_j, 1)``: unit normal component.
+        ``(mu cos theta_j, mu sin theta_j, 1)``, ``theta_j = phase + 2 pi j / m``: unit normal
+        component.
     """
     mu = float(friction(mu, 1)[0])
     m = positive_int(m, "m", minimum=3)
-    theta = 2.0 * np.pi * np.arange(m) / m
+    theta = pyramid_angles(m, _phase(phase, 1))[0]
     return np.column_stack([mu * np.cos(theta), mu * np.sin(theta), np.ones(m)])
 
 
+def pyramid_angles(m: int, phase=0.0) -> np.ndarray:
+    """Edge angles ``theta_j = phase + 2 pi j / m`` in the tangent plane, radians.
+
+    Parameters
+    ----------
+    m : int
+        Pyramid edges, >= 3.
+    phase : float or array_like, shape (n,)
+        Orientation of the first edge (radians), one value for all contacts or one per contact.
+
+    Returns
+    -------
+    ndarray, shape (1, m) for a scalar phase, (n, m) for one phase per contact
+    """
+    m = positive_int(m, "m", minimum=3)
+    base = 2.0 * np.pi * np.arange(m) / m
+    p = np.asarray(phase, dtype=np.float64)
+    return base[None, :] + (p[:, None] if p.ndim == 1 else p)
+
+
+def _phase(phase, n: int):
+    """A validated phase: a finite float (all contacts) or a finite (n,) array."""
+    p = np.asarray(phase, dtype=np.float64) if phase is not None else np.float64(0.0)
+    if p.ndim == 0 and np.isfinite(p):
+        return float(p)
+    if p.shape == (n,) and np.all(np.isfinite(p)):
+        return p
+    raise WrenchInputError(
+        f"phase: expected a finite angle in radians (one for every contact) or a finite array "
+        f"of shape ({n},) (one per contact); found {phase!r}."
+    )
+
+
 def friction_cone_edges(
-    normals, mu=1.0, m: int = 8, *, tangents=None, normalize: bool = False
+    normals, mu=1.0, m: int = 8, *, tangents=None, phase=0.0, normalize: bool = False
 ) -> np.ndarray:
     """Edges of each contact's linearised friction cone in the object frame.
 
@@ -111,6 +155,9 @@ def friction_cone_edges(
         Pyramid edges per contact, >= 3 (dissertation: 8).
     tangents : array_like, shape (n, 3), optional
         First tangent direction per contact (see :func:`tangent_basis`).
+    phase : float or array_like, shape (n,)
+        Pyramid orientation about each normal, radians from ``t1`` toward ``t2`` (see the
+        module doc); 0 (default) is the unrotated pyramid.
     normalize : bool
         Normalise non-unit normals instead of rejecting them.
 
@@ -120,15 +167,16 @@ def friction_cone_edges(
         Contact forces (per unit normal force) on the pyramid edges, object frame.
     """
     n = unit_vectors(normals, "normals", normalize=normalize)
-    return _cone_edges(n, friction(mu, len(n)), positive_int(m, "m", minimum=3), tangents)
+    m = positive_int(m, "m", minimum=3)
+    return _cone_edges(n, friction(mu, len(n)), m, tangents, _phase(phase, len(n)))
 
 
-def _cone_edges(n: np.ndarray, mus: np.ndarray, m: int, tangents=None) -> np.ndarray:
-    """:func:`friction_cone_edges` for validated inputs."""
+def _cone_edges(n: np.ndarray, mus: np.ndarray, m: int, tangents=None, phase=0.0) -> np.ndarray:
+    """:func:`friction_cone_edges` for validated inputs (``phase``: float or (n,) array)."""
     t1, t2 = _tangent_basis(n, tangents)
-    theta = 2.0 * np.pi * np.arange(m) / m
+    theta = pyramid_angles(m, phase)  # (1, m) or (n, m)
     c, s = np.cos(theta), np.sin(theta)
-    tang = c[None, :, None] * t1[:, None, :] + s[None, :, None] * t2[:, None, :]
+    tang = c[:, :, None] * t1[:, None, :] + s[:, :, None] * t2[:, None, :]
     return n[:, None, :] + mus[:, None, None] * tang
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._validate import friction, points3, positive_float, positive_int, unit_vectors
-from .cones import _cone_edges, _tangent_basis, cross
+from .cones import _cone_edges, _phase, _tangent_basis, cross
 from .errors import WrenchInputError
 
 __all__ = [
@@ -131,6 +131,7 @@ def primitive_wrenches(
     m: int = 8,
     torsional_friction: float | None = None,
     tangents=None,
+    phase=0.0,
     normalize: bool = False,
     check_inward: bool = True,
 ) -> np.ndarray:
@@ -158,6 +159,10 @@ def primitive_wrenches(
         of the elliptic model). ``None`` (default): hard finger.
     tangents : array_like, shape (n, 3), optional
         First tangent direction per contact (pyramid orientation).
+    phase : float or array_like, shape (n,)
+        Pyramid orientation about each normal: angle of the first edge from ``t1`` toward
+        ``t2``, radians (:mod:`taskgrasp.wrench.cones`). 0 (default) is the unrotated pyramid,
+        bit for bit; ``2 pi / m`` permutes the edges (the same GWS).
     normalize : bool
         Normalise non-unit normals instead of rejecting them.
     check_inward : bool
@@ -176,6 +181,7 @@ def primitive_wrenches(
     L = positive_float(char_length, "char_length")
     mus = friction(mu, len(p))
     m = positive_int(m, "m", minimum=3)
+    phi = _phase(phase, len(p))
     c = _com(com)
     r = p - c
     if check_inward and len(p) and np.all(np.sum(n * (c - p), axis=1) < 0.0):
@@ -186,7 +192,7 @@ def primitive_wrenches(
         )
     if len(p) == 0:
         return np.zeros((0, m + (2 if torsional_friction is not None else 0), 6))
-    f = _cone_edges(n, mus, m, tangents)  # (n, m, 3)
+    f = _cone_edges(n, mus, m, tangents, phi)  # (n, m, 3)
     tau = cross(r[:, None, :], f) / L
     w = np.concatenate([f, tau], axis=2)
     if torsional_friction is not None:

@@ -197,6 +197,7 @@ class GraspWrenchSpace:
         m: int = 8,
         torsional_friction: float | None = None,
         tangents=None,
+        phase=0.0,
         normalize: bool = False,
         check_inward: bool = True,
         norm: str = "l1",
@@ -214,6 +215,7 @@ class GraspWrenchSpace:
             m=m,
             torsional_friction=torsional_friction,
             tangents=tangents,
+            phase=phase,
             normalize=normalize,
             check_inward=check_inward,
         )
