@@ -124,3 +124,25 @@ def test_a_bad_phase_is_a_clear_error():
         primitive_wrenches(p, n, char_length=L, phase=[0.1, 0.2])
     with pytest.raises(WrenchInputError, match="phase: expected a finite angle"):
         friction_cone_edges(n, phase=np.nan)
+
+
+def test_a_phase_equals_turning_the_first_tangent():
+    rng = np.random.default_rng(5)
+    n = rng.standard_normal((6, 3))
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    phase = rng.uniform(-np.pi, np.pi, 6)
+    t1, t2 = tangent_basis(n)
+    turned = np.cos(phase)[:, None] * t1 + np.sin(phase)[:, None] * t2
+    by_phase = friction_cone_edges(n, MU, 8, phase=phase)
+    np.testing.assert_allclose(by_phase, friction_cone_edges(n, MU, 8, tangents=turned), atol=1e-14)
+
+
+def test_contacts_pass_the_phase_to_the_wrench_space():
+    from taskgrasp.sim.contacts import Contacts
+
+    p, n, L = _three_finger_grasp()
+    c = Contacts(p, n, np.zeros(3), ("a", "b", "c"), np.zeros(3, bool), np.ones(3, bool))
+    for phase in (0.0, 0.3):
+        gws = c.wrench_space(L, mu=MU, m=8, phase=phase)
+        assert gws.epsilon == _eps(8, phase)
+    assert c.wrench_space(L, mu=MU, m=8, phase=0.3).epsilon != _eps(8, 0.0)
