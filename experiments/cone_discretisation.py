@@ -150,8 +150,9 @@ def study_task(good, obj, tw, cfg, timings) -> dict:
     t = time.perf_counter()
     fine = {n: ev for n, ev in scored.items() if not n.startswith(f"m{m0}_")}
     pool = reference_pool({BASE: good, **fine}, int(cfg.reference.pool))
-    ref_name = variant_name(cfg.reference.m, 0)
-    ref = _score([good[i] for i in pool], obj, tw, int(cfg.reference.m), 0.0, mu)
+    ref_m, ref_phase = int(cfg.reference.m), float(cfg.reference.phase_deg)
+    ref_name = variant_name(ref_m, ref_phase)
+    ref = _score([good[i] for i in pool], obj, tw, ref_m, ref_phase, mu)
     ok = [j for j, e in enumerate(ref) if e.scored and e.force_closure]
     failed = len(pool) - len(ok)  # qhull fails on some near-degenerate fine hulls
     pool, ref = [pool[j] for j in ok], [ref[j] for j in ok]
@@ -193,7 +194,8 @@ def pick_quality(base_top, fin_top, ref, by, obj, tw, cfg) -> dict:
     def judged(e):  # the pick's reference scores (scored here if it is outside the pool)
         if e.index in by_index:
             return by_index[e.index]
-        return _score([e], obj, tw, int(cfg.reference.m), 0.0, float(cfg.cone.mu))[0]
+        ref_m, ref_phase = int(cfg.reference.m), float(cfg.reference.phase_deg)
+        return _score([e], obj, tw, ref_m, ref_phase, float(cfg.cone.mu))[0]
 
     out = dict(reference_top1=best.index, reference_gap=_gap(best, second, by))
     for who, e in (("base", base_top), ("finalists", fin_top)):

@@ -27,9 +27,11 @@ cone:
   phases_deg: [11.25, 22.5, 33.75]   # other orientations of the m-edge pyramid (period 360/m)
   fine_m: [16]           # finer pyramids scored on every force-closure candidate
 reference:
-  m: 32                  # reference cone (inscribed 32-gon: epsilon within ~0.5 % of the true cone)
-  pool: 4                # reference scored on the union of the top `pool` by epsilon and by
-                         # coverage under every cheaper variant
+  m: 32                  # reference cone (inscribed 32-gon: epsilon within ~0.6 % of the true cone)
+  phase_deg: 0           # its orientation (at 0 it contains every 8-edge pyramid above; 5.625
+                         # = half its edge spacing contains none of them: a check of the check)
+  pool: 3                # reference scored on the union of the top `pool` by epsilon and by
+                         # coverage under the planner's scores and each fine_m pyramid
 top_k: 3                 # "is the baseline's top-1 within the reference's top-k"
 finalists:               # taskgrasp.planning.finalists.rescore_finalists, as plan() would use it
   top: 10

@@ -17,7 +17,7 @@ SECTIONS: tuple[Section, ...] = (
             "exactly as the planner scores them (L1 epsilon; coverage ranking = Q(G, k0), then "
             "k_min, then epsilon), with the 8-edge pyramid turned about every contact normal "
             "(the orientation is arbitrary; a turn of 45 degrees is the same pyramid), with 16 "
-            "edges, and with a 32-edge reference (within about 0.5 % of the circular cone) on a "
+            "edges, and with a 32-edge reference (within about 0.6 % of the circular cone) on a "
             "pool: the union of the top few candidates by each criterion under every cheaper "
             "variant. `top1_changed` says whether the best candidate differs from the planner's "
             "own (8 edges, phase 0); `base_top1_place` is where the planner's best lands "

@@ -8,6 +8,8 @@ use that sandwich, exact edge permutations and the nesting of ``m`` in ``2 m`` e
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -31,6 +33,7 @@ def _three_finger_grasp():
     return 0.04 * dirs, -dirs, 0.04
 
 
+@functools.cache  # the 64-edge hulls are shared by several tests
 def _eps(m, phase=0.0, mu=MU):
     p, n, L = _three_finger_grasp()
     return GraspWrenchSpace.from_contacts(p, n, char_length=L, mu=mu, m=m, phase=phase).epsilon
@@ -98,7 +101,7 @@ def test_every_inscribed_pyramid_lies_below_the_true_cone():
     lower = _eps(64)  # inscribed 64-gon: a lower bound
     assert lower < upper and (upper - lower) / upper < 5e-3
     for phase in np.linspace(0.0, 2 * np.pi / 8, 9):
-        assert _eps(8, phase) <= upper
+        assert _eps(8, float(phase)) <= upper
     # at phases on the 64-grid the 8 edges are edges of the 64-gon: nested hulls
     for k in (0, 3, 5, 7):
         assert _eps(8, 2 * np.pi * k / 64) <= lower + 1e-12
