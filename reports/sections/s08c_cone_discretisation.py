@@ -18,14 +18,18 @@ SECTIONS: tuple[Section, ...] = (
             "k_min, then epsilon), with the 8-edge pyramid turned about every contact normal "
             "(the orientation is arbitrary; a turn of 45 degrees is the same pyramid), with 16 "
             "edges, and with a 32-edge reference (within about 0.6 % of the circular cone) on a "
-            "pool: the union of the top few candidates by each criterion under every cheaper "
-            "variant. `top1_changed` says whether the best candidate differs from the planner's "
-            "own (8 edges, phase 0); `base_top1_place` is where the planner's best lands "
+            "pool: the union of the top few candidates by each criterion under the planner's "
+            "scores and the 16-edge pyramid. `top1_changed` says whether the best candidate "
+            "differs from the planner's own (8 edges, phase 0); `base_top1_place` is where the "
+            "planner's best lands "
             "(0 = still best); Kendall's tau and Spearman's rho compare the rank positions. "
             "`top1_picks` gives, per task and criterion, the planner's best, the reference's "
             "best and the best after re-scoring the planner's finalists with 16 edges "
             "(taskgrasp.planning.finalists.rescore_finalists). Epsilon changes are relative to "
-            "each candidate's own epsilon (large for near-zero epsilons) and to the task's best."
+            "each candidate's own epsilon (large for near-zero epsilons) and to the task's best. "
+            "The regret columns say what a pick loses against the reference's best, judged by "
+            "the reference (relative epsilon, Q(k0) difference, relative k_min); a reference gap "
+            "below ~0.6 % is a tie the reference itself cannot resolve."
         ),
         tables=(
             ("tables/summary.csv", "Per variant and criterion over the tasks (SIMULATED)"),
