@@ -3,8 +3,8 @@
 # the force-closure candidates the thumb-constrained planner produces per task are re-scored
 # with the 8-edge pyramid turned about each normal, with 16 edges, and with a reference of
 # reference.m edges (on a pool of finalists: the reference hull is ~30x the cost of m = 16).
-#   taskgrasp run cone_discretisation                  # 6 tasks, ~3 min with n_jobs=1
-#   taskgrasp run cone_discretisation run_tasks=null   # all 10 tasks
+#   taskgrasp run cone_discretisation                  # 6 tasks, 2-3 min with n_jobs=1
+#   taskgrasp run cone_discretisation run_tasks=null   # all 10 tasks, ~3.5 min
 defaults:
   - /common
   - /tracking: local
