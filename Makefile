@@ -50,6 +50,7 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp run benchmark_planner
 	$(BIN)/taskgrasp run planner_comparison
 	$(BIN)/taskgrasp run task_vs_epsilon
+	$(BIN)/taskgrasp run cone_discretisation
 	$(BIN)/taskgrasp run uncertainty
 	$(BIN)/taskgrasp run task_execution
 	$(BIN)/taskgrasp run lift_success

@@ -26,14 +26,6 @@ PACKAGE = ROOT / "taskgrasp"
 #: (they import it inside the functions that use it), so there is none.
 ALLOWED: dict[tuple[str, str], str] = {}
 
-# -- owned by other work in progress, to hoist at merge ------------------------------------
-# These files were being changed by other branches while the imports were hoisted elsewhere.
-# Hoist each import to the top of its file after merging, then delete its entry (the test
-# below fails on an entry that no longer matches anything) and finally this whole section.
-PENDING_HOIST: dict[tuple[str, str], str] = {
-    ("taskgrasp/sim/contacts.py", "taskgrasp.wrench"): "GraspWrenchSpace, DegenerateGraspError",
-}
-# -- end of the section to delete -----------------------------------------------------------
 
 #: Never loaded by importing the library (imported inside the functions that use them).
 HEAVY = ("pybullet", "pinocchio", "mujoco")
@@ -101,7 +93,7 @@ def test_the_scan_sees_function_local_imports(tmp_path):
 def test_no_function_local_import_of_a_taskgrasp_module():
     """A taskgrasp module imported inside a function hides a dependency from the top of the
     file (and from a reader); it must be at module level unless documented in ALLOWED."""
-    documented = set(ALLOWED) | set(PENDING_HOIST)
+    documented = set(ALLOWED)
     offending = [
         f"{file}:{line} in {fn}(): imports {module}"
         for file, line, fn, module in function_local_imports()
@@ -115,9 +107,9 @@ def test_no_function_local_import_of_a_taskgrasp_module():
 
 
 def test_every_documented_exception_still_exists():
-    """An ALLOWED or PENDING_HOIST entry that matches no import is stale: delete it."""
+    """An ALLOWED entry that matches no import is stale: delete it."""
     present = {(file, module) for file, _, _, module in function_local_imports()}
-    stale = sorted((set(ALLOWED) | set(PENDING_HOIST)) - present)
+    stale = sorted(set(ALLOWED) - present)
     assert not stale, f"entries that match no function-local import; delete them: {stale}"
 
 

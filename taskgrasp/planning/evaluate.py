@@ -265,7 +265,7 @@ class Evaluator:
 
 
 def score_contacts(out: Evaluation, char_length: float, task: TaskWrenches | None = None, *,
-                   mu: float = 0.9, m: int = 8) -> Evaluation:  # fmt: skip
+                   mu: float = 0.9, m: int = 8, phase: float = 0.0) -> Evaluation:  # fmt: skip
     """Score ``out.contacts`` in place: epsilon, volume, force closure and, with a task, the
     coverage ``Q(G, k0)`` and ``k_min`` of the wrenches the grasp must supply
     (``task.required``). A degenerate wrench space sets ``rejected = "degenerate"``.
@@ -279,6 +279,8 @@ def score_contacts(out: Evaluation, char_length: float, task: TaskWrenches | Non
     task : TaskWrenches, optional
     mu, m : float, int
         Friction coefficient and friction-pyramid edges.
+    phase : float
+        Orientation of the pyramids about each normal, rad (:mod:`taskgrasp.wrench.cones`).
 
     Returns
     -------
@@ -286,7 +288,7 @@ def score_contacts(out: Evaluation, char_length: float, task: TaskWrenches | Non
         ``out``.
     """
     try:
-        gws = out.contacts.wrench_space(char_length, mu=mu, m=m, check_inward=False)
+        gws = out.contacts.wrench_space(char_length, mu=mu, m=m, phase=phase, check_inward=False)
     except DegenerateGraspError:
         out.rejected = "degenerate"
         return out

@@ -20,9 +20,7 @@ import dataclasses
 
 import numpy as np
 
-from taskgrasp.wrench import DegenerateGraspError, coverage_curve
-
-from .evaluate import Evaluation, TaskWrenches
+from .evaluate import Evaluation, TaskWrenches, score_contacts
 from .select import rank as rank_grasps
 from .thumb import PlanningInputError
 
@@ -78,27 +76,9 @@ def rescore(
                 coverage_before=evaluation.coverage, k_min_before=evaluation.k_min)  # fmt: skip
     meta = {**evaluation.meta, "cone": cone}
     nan = float("nan")
-    try:
-        gws = evaluation.contacts.wrench_space(
-            char_length, mu=mu, m=m, phase=phase, check_inward=False
-        )
-    except DegenerateGraspError:
-        return dataclasses.replace(evaluation, rejected="degenerate", epsilon=nan, volume=nan,
-                                   coverage=nan, k_min=nan, force_closure=False,
-                                   meta=meta)  # fmt: skip
-    coverage = k_min = nan
-    if task is not None:
-        curve = coverage_curve(gws, task.wrenches)
-        coverage, k_min = float(curve(task.k0)), float(curve.k_min)
-    return dataclasses.replace(
-        evaluation,
-        epsilon=float(gws.epsilon),
-        volume=float(gws.volume),
-        force_closure=bool(gws.force_closure),
-        coverage=coverage,
-        k_min=k_min,
-        meta=meta,
-    )
+    fresh = dataclasses.replace(evaluation, epsilon=nan, volume=nan, coverage=nan, k_min=nan,
+                                force_closure=False, meta=meta)  # fmt: skip
+    return score_contacts(fresh, char_length, task, mu=mu, m=m, phase=phase)
 
 
 def rescore_finalists(

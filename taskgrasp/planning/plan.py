@@ -29,6 +29,7 @@ from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
 
 from .annealing import anneal
 from .evaluate import Evaluation, Evaluator, TaskWrenches
+from .finalists import rescore_finalists
 from .inputs import load_arm, load_labels, load_task, load_task_motion
 from .search import coarse_to_fine, grid_search, score_key, spread_stage
 from .select import rank as rank_grasps
@@ -496,6 +497,8 @@ def plan(
     support: tuple | None = None,
     mu: float = 0.9,
     m: int = 8,
+    finalist_m: int | None = None,
+    finalist_top: int = 10,
     obj=None,
     progress: bool = False,
 ) -> PlanResult:
@@ -554,6 +557,11 @@ def plan(
     mu, m : float, int
         Friction coefficient and friction-pyramid edges of the grasp wrench space (6.4.2:
         0.9 and 8); an execution should use the same ``mu``.
+    finalist_m, finalist_top : int or None, int
+        Re-score the ``max(finalist_top, top_n, effort_top)`` best force-closure grasps with
+        ``finalist_m``-edge pyramids and rank them again (None = off; the
+        ``cone_discretisation`` study found the 8-edge ranking picks the 32-edge reference's
+        best or a near-tie, see the report).
     obj : ObjectModel, optional
         Use this model instead of the library's (e.g. a scaled object); ``object`` names it.
     progress : bool
@@ -563,6 +571,7 @@ def plan(
     -----
     The stages, in order: :func:`check_request` (refuse before loading anything),
     :func:`resolve_inputs`, :func:`build_evaluator`, :func:`search`, :func:`closed_grasps`,
+    optionally :func:`~taskgrasp.planning.finalists.rescore_finalists`,
     :func:`motion_effort`, :func:`planned_grasps`, then the :class:`PlanResult`.
     """
     rank = check_request(
@@ -604,8 +613,13 @@ def plan(
         n_jobs=n_jobs,
         progress=progress,
     )
+    good = closed_grasps(evals)
+    if finalist_m is not None and good:
+        good = rescore_finalists(good, inputs.obj, top=max(finalist_top, top_n, effort_top),
+                                 m=finalist_m, mu=mu, task=inputs.task_wrenches,
+                                 rank="epsilon" if rank == "epsilon" else "coverage")  # fmt: skip
     good, effort = motion_effort(
-        closed_grasps(evals),
+        good,
         inputs.store,
         task,
         arm,
@@ -621,6 +635,7 @@ def plan(
                   both_directions=both_directions, budget=budget, arm=arm,
                   effort_top=effort_top, weight=weight, threshold=threshold,
                   twc_samples=twc_samples, f_max=inputs.f_max, mu=mu, m=m,
+                  finalist_m=finalist_m, finalist_top=finalist_top,
                   grid=inputs.grid.__dict__, twc_ref=twc_ref, tms_ref=tms_ref,
                   labels_ref=labels_ref, support=None if ev.support is None
                   else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from taskgrasp.wrench import DegenerateGraspError, GraspWrenchSpace
+
 __all__ = ["Contacts", "GraspQuality", "contacts_from_closest_points", "grasp_quality"]
 
 
@@ -72,8 +74,6 @@ class Contacts:
         direction; :mod:`taskgrasp.wrench.cones`). Raises
         :class:`~taskgrasp.wrench.DegenerateGraspError` for too few / degenerate contacts.
         """
-        from taskgrasp.wrench import GraspWrenchSpace
-
         return GraspWrenchSpace.from_contacts(
             self.points, self.normals, char_length=char_length, mu=mu, m=m, **kwargs
         )
@@ -174,8 +174,6 @@ def grasp_quality(contacts: Contacts, char_length: float, *, mu=0.9, m=8, **kwar
     hammer head) every inward normal may point away from the COM.
     """
     kwargs.setdefault("check_inward", False)
-    from taskgrasp.wrench import DegenerateGraspError
-
     if len(contacts) == 0:
         return GraspQuality(float("nan"), False, 0, "no_contact")
     try:

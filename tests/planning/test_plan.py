@@ -161,3 +161,17 @@ def test_plan_with_a_task_scores_coverage_and_names_bad_tasks(task_store, capsys
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1
     assert "task 'pour' is unknown" in err and "mouse_sliding" in err
+
+
+def test_plan_ranks_finalists_with_a_finer_cone_when_asked(store, sphere_plan):
+    r = plan("sphere", "barrett", None, "precision", planner="thumb_refine", max_labels=4,
+             store=store, finalist_m=16, finalist_top=6)  # fmt: skip
+    assert r.config["finalist_m"] == 16
+    assert [e.index for e in r.evaluations] == [e.index for e in sphere_plan.evaluations]
+    length = get_object("sphere").characteristic_length
+    for g in r.grasps:
+        assert g.meta["cone"]["m"] == 16
+        gws = g.contacts.wrench_space(length, mu=0.9, m=16, check_inward=False)
+        assert g.epsilon == pytest.approx(gws.epsilon, rel=1e-12)
+    eps = [g.epsilon for g in r.grasps]
+    assert eps == sorted(eps, reverse=True)
