@@ -45,7 +45,8 @@ of the COM (m) and rotation angle (rad), traced from the lift start (time 0) to 
 trial fails at the first step where the slip exceeds ``pos_tol`` (default 2 cm) or
 ``angle_tol_deg`` (15 deg): ``drop`` if the object has no contact with the hand
 ``drop_window`` s later, else ``slip``.
-``collision``: the wrist lags its reference by more than ``block_tol`` (the arm is blocked by a
+``collision``: the wrist lags its reference by more than ``block_tol`` for ``block_time`` (the
+arm is blocked by a
 contact), or the hand presses an environment body with more than ``collision_force`` N during
 the task. ``unreachable``: see phase 1. Failures are labels, never scores.
 
@@ -61,14 +62,33 @@ comes only from the simulation.
 
 Joint torque limits (the hand's capability)
 -------------------------------------------
-Barrett BH8-280: fingertip force ``F_MAX = 20 N`` (dissertation) -> each joint's limit is
-``F_MAX x r``, with ``r`` the distance from the joint axis to its finger's tip frame at the
-zero posture (the DH skeleton with Phi3 = 42 deg; the longest lever of the open finger, so the
-tip can exert 20 N there and somewhat more when curled): 2.17 N m proximal, 1.02 N m distal,
-3.02 N m spread. Closing = joint targets moved to the planned ``q`` plus ``squeeze``, so a
-finger blocked by the object presses at that limit; each joint is its own motor (the
-TorqueSwitch is approximated: a stalled proximal joint does not stop the distal one).
-Other hands: the URDF ``effort`` of each joint (N m, or N for prismatic pads).
+:func:`joint_torque_limits`: each joint's limit is ``tip_force x r`` (``tip_force`` =
+``ExecutionParams.tip_force``, default the Barrett ``F_MAX = 20 N`` of the dissertation), with
+``r`` the distance from the joint axis to its finger's tip frame at the zero posture (the DH
+skeleton with Phi3 = 42 deg): 2.17 N m proximal, 1.02 N m distal, 3.02 N m spread at 20 N.
+Other hands: the URDF ``effort`` of each joint (N m, or N for prismatic pads), scaled by
+``tip_force / 20 N``; they are driven as independent position motors at those limits, their
+targets moved to the planned ``q`` plus ``squeeze`` so a finger blocked by the object presses
+at its limit.
+
+Barrett BH8-280 motor model (:class:`_BarrettDrive`, :func:`barrett_motor_limits`)
+------------------------------------------------------------------------------------
+Four motors as in MODELS.md: spread + one flexion motor per finger (motor-to-proximal 125:1,
+motor-to-distal 375:1). Per finger, referred to the joints:
+
+- ``finger = tip_force x r_d / 3`` (0.34 N m at 20 N): the flexion motor's limit on the
+  coupled coordinate ``m = theta_p`` while the TorqueSwitch is engaged; a gear constraint keeps
+  ``theta_d = theta_p / 3 + offset`` and the torque is shared as ``tau_p + tau_d / 3 = finger``;
+- breakaway when that motor stalls at ``breakaway_fraction`` of its limit for
+  ``breakaway_time`` (the proximal link stopped by contact or its limit, or the finger stalled);
+- then ``distal = 3 x finger = tip_force x r_d`` drives the distal joint alone (so the tip
+  presses ``tip_force``), and the proximal joint holds its angle: it keeps the breakaway torque
+  as a preload and back-drives only beyond ``clutch_hold = n_fingers x tip_force x r_p``;
+- the spread motor drives both spread joints to one target (``spread`` = both levers' sum);
+- the finger links' weight is compensated, so ``tip_force`` is the contact force budget.
+
+The planned ``q`` gives the motor target: ``m_to = max(q_p + squeeze, (q_d + squeeze -
+offset) x 3)``, the planner's clutch law ``theta_d = m / 3`` (:func:`barrett_clutch`).
 
 pybullet is imported only inside :mod:`taskgrasp.sim` and this package (ARCHITECTURE.md).
 
@@ -82,6 +102,7 @@ import hashlib
 import os
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -173,6 +194,272 @@ def closing_directions(hand) -> np.ndarray:
         d = np.asarray(ch.path(1.0, q0), float) - np.asarray(ch.path(0.0, q0), float)
         out[list(ch.joints)] = np.sign(np.where(np.abs(d) > 1e-9, d, 0.0))
     return out
+
+
+# ---------------------------------------------------------------------------- Barrett motors
+def is_barrett(hand) -> bool:
+    """True for a hand with the Barrett BH8-280 transmission (4 motors, clutch coupling)."""
+    extra = hand.extra or {}
+    return tuple(hand.motor_names) == ("spread", "f1", "f2", "f3") and "coupling" in extra
+
+
+@dataclass(frozen=True)
+class BarrettMotorLimits:
+    """Torque limits of the Barrett BH8-280 motors, referred to the joints (N m).
+
+    Attributes
+    ----------
+    finger : float
+        Flexion motor limit referred to the proximal joint (the motor's torque times its
+        125:1 reduction): the generalized force on the coupled coordinate ``m = theta_p``
+        while the clutch is engaged, shared as ``tau_p + tau_d / 3 = finger`` (virtual work of
+        the 125:375 transmission).
+    distal : float
+        The distal joint's limit after breakaway, ``finger x 375 / 125``: the whole motor
+        drives the distal link alone.
+    clutch_hold : float
+        Holding torque of the proximal joint after breakaway (the non-back-drivable worm gear
+        and clutch); beyond it the proximal link back-drives. Also the proximal limit while
+        the hand opens.
+    spread : float
+        Spread motor limit on the coupled spread coordinate (both spreading fingers).
+    """
+
+    finger: float
+    distal: float
+    clutch_hold: float
+    spread: float
+
+
+def barrett_motor_limits(hand, tip_force: float | None = None) -> BarrettMotorLimits:
+    """The Barrett motor limits of a fingertip force budget ``tip_force`` (N, default 20 N).
+
+    With ``r_d`` the distal joint's lever to its tip frame and ``r_p`` the proximal joint's
+    (at the zero posture, :func:`joint_torque_limits`): ``distal = tip_force x r_d`` (after
+    breakaway a stalled distal link presses ``tip_force`` at its tip),
+    ``finger = distal x 125 / 375`` (the same motor torque through the 375:1 distal
+    reduction). While the clutch is engaged the motor stalls when ``tau_p + tau_d / 3 =
+    finger``; a tip force ``F`` loads both joints (``tau_p = F r_p``, ``tau_d = F r_d``), so
+    a coupled finger stalls at a small tip force (``F (r_p + r_d / 3) = finger``: 2.5 N of a
+    20 N budget) or at a proximal-link force ``finger / lever`` (about 10 N at 35 mm), breaks
+    away, and from then on its distal link presses ``tip_force`` at the tip while the
+    proximal joint holds the reaction. ``clutch_hold =
+    n_fingers x tip_force x r_p`` (the worm gear is not back-drivable by anything the hand
+    itself can squeeze: the reaction of all fingertips at the proximal joint's longest lever;
+    one finger's own push would be too little, a thumb opposes two fingers), ``spread`` = the
+    sum of the two spread joints' ``tip_force x lever``.
+    """
+    tau = joint_torque_limits(hand, tip_force)
+    c = float(hand.extra["coupling"])
+    distal = float(tau[hand.joint_index("f1_distal")])
+    spread = float(tau[hand.joint_index("f1_spread")] + tau[hand.joint_index("f2_spread")])
+    return BarrettMotorLimits(
+        finger=distal * c,
+        distal=distal,
+        clutch_hold=len(hand.fingertip_frames) * float(tau[hand.joint_index("f1_proximal")]),
+        spread=spread,
+    )
+
+
+# ---------------------------------------------------------------------------- hand drives
+class _JointDrive:
+    """Independent position motors, one per joint, at their torque limits (non-Barrett hands).
+
+    ``ramp(q_from, q_to, duration)`` starts a move; ``step(s)`` commands the fraction ``s``
+    (0..1, min-jerk) of it and is called once per physics step.
+    """
+
+    def __init__(self, ex, body):
+        self.ex, self.body = ex, body
+        self.hand = ex.hand
+        self.q_from = self.q_to = None
+        self.vel_max = np.array([float(j.velocity) for j in self.hand.movable_joints])
+
+    def ramp(self, q_from, q_to, duration) -> None:
+        self.q_from, self.q_to = np.asarray(q_from, float), np.asarray(q_to, float)
+        # fast enough to follow the ramp (min-jerk peak rate = 1.875 x mean)
+        span = np.abs(self.q_to - self.q_from)
+        self.vel_max = np.maximum([float(j.velocity) for j in self.hand.movable_joints],
+                                  2.5 * span / max(duration, 1e-9))  # fmt: skip
+        self.opening = False
+
+    def open(self, q_open, duration) -> None:
+        """Ramp from the current posture to ``q_open`` (independent joints)."""
+        self.ramp(self.ex._joint_positions(self.body), q_open, duration)
+        self.opening = True
+
+    def step(self, s) -> None:
+        q_cmd = self.q_from + s * (self.q_to - self.q_from)
+        for i in range(self.hand.n_joints):
+            self._position(i, q_cmd[i], self.ex.tau_max[i])
+
+    def _position(self, i, target, force) -> None:
+        pb = _pb()
+        pb.setJointMotorControl2(
+            self.body, int(self.ex._qi[i]), pb.POSITION_CONTROL, targetPosition=float(target),
+            force=float(force), positionGain=0.3, velocityGain=1.0,
+            maxVelocity=float(self.vel_max[i]), physicsClientId=self.ex.cid,
+        )  # fmt: skip
+
+    def _free(self, i) -> None:
+        """No motor on joint ``i`` (it is driven through a gear constraint)."""
+        pb = _pb()
+        pb.setJointMotorControl2(self.body, int(self.ex._qi[i]), pb.VELOCITY_CONTROL,
+                                 targetVelocity=0.0, force=0.0,
+                                 physicsClientId=self.ex.cid)  # fmt: skip
+
+
+@dataclass
+class _Finger:
+    """The clutch state of one Barrett finger during a close."""
+
+    proximal: int  # joint indices into q
+    distal: int
+    offset: float = 0.0  # theta_d - theta_p / 3 at the start of the close (rad)
+    m_from: float = 0.0  # motor (proximal-equivalent) ramp, rad
+    m_to: float = 0.0
+    gear: int | None = None  # pybullet JOINT_GEAR constraint while the clutch is engaged
+    hold: float | None = None  # proximal angle held after breakaway
+    strain: int = 0  # consecutive steps at the breakaway torque
+
+
+#: A finger whose proximal joint turns slower than this (rad/s) while its motor presses at the
+#: breakaway torque is stopped (an impact that saturates the motor for a step is not a stop).
+_STALL_SPEED = 0.05
+#: After breakaway the proximal link may follow a receding contact this far (rad) under its
+#: preload, and is back-driven this far (rad) before the worm gear's holding torque acts.
+_PRELOAD_TRAVEL = 0.05
+_BACKDRIVE_TOL = 0.01
+
+
+class _BarrettDrive(_JointDrive):
+    """The Barrett BH8-280 transmission: 4 motors, the 125:375 coupling, TorqueSwitch clutch.
+
+    While a finger's clutch is engaged, a pybullet ``JOINT_GEAR`` constraint keeps
+    ``theta_d = theta_p / 3 + offset`` (the offset of the posture the close starts from) and
+    one position motor on the proximal joint, limited to :attr:`BarrettMotorLimits.finger`,
+    drives the coupled pair (the distal joint has no motor of its own). Breakaway: when that
+    motor has pressed at ``breakaway_fraction`` of its limit for ``breakaway_time`` with the
+    proximal joint still (:data:`_STALL_SPEED`: the proximal link stopped by a contact or
+    its joint limit, or the whole finger stalled), the gear is removed, the proximal joint
+    holds (:meth:`_hold_proximal`: it keeps its breakaway torque as a preload and back-drives
+    only beyond ``clutch_hold``) and the distal joint continues to ``m / 3 + offset`` (the
+    motor's ramp, the planner's clutch law) at ``distal = 3 x finger``. The spread motor:
+    both spread joints follow its one target, each with half of its limit ``spread`` (a gear
+    between them was measured to drift by 0.05 rad under grasp loads in pybullet, so each
+    joint gets its share of the motor instead). The fingers' own weight is compensated (an
+    external ``-m g`` at each finger link's COM every step, as a hand controller compensates
+    gravity), so the motor limits are the contact force budget at any ``tip_force``.
+    """
+
+    def __init__(self, ex, body):
+        super().__init__(ex, body)
+        pb, cid, hand = _pb(), ex.cid, self.hand
+        self.lim = barrett_motor_limits(hand, ex.params.tip_force)
+        self.fingers = [
+            _Finger(hand.joint_index(f"f{k}_proximal"), hand.joint_index(f"f{k}_distal"))
+            for k in (1, 2, 3)
+        ]
+        self.spread = (hand.joint_index("f1_spread"), hand.joint_index("f2_spread"))
+        self.coupling = float(hand.extra["coupling"])
+        self.n_break = max(1, round(ex.params.breakaway_time / ex.params.dt))
+        self._weights = []  # (link index, weight force (3,)) of the finger links
+        for li in range(pb.getNumJoints(body, physicsClientId=cid)):
+            m = pb.getDynamicsInfo(body, li, physicsClientId=cid)[0]
+            if m > 0:
+                self._weights.append((li, [float(-m * g) for g in GRAVITY]))
+
+    def _gear(self, i_a, i_b, ratio, offset) -> int:
+        """A gear constraint ``theta_b = ratio theta_a + offset`` between joints a and b."""
+        pb, cid = _pb(), self.ex.cid
+        la, lb = int(self.ex._qi[i_a]), int(self.ex._qi[i_b])
+        c = pb.createConstraint(self.body, la, self.body, lb, pb.JOINT_GEAR, [0, 0, 1],
+                                [0, 0, 0], [0, 0, 0], physicsClientId=cid)  # fmt: skip
+        # bullet: theta_a + r theta_b = target  <=>  theta_b = theta_a / (-r) - target / r
+        r = -1.0 / ratio
+        pb.changeConstraint(c, gearRatio=r, relativePositionTarget=r * offset,
+                            maxForce=self.ex.params.gear_max_torque, erp=0.2,
+                            physicsClientId=cid)  # fmt: skip
+        return c
+
+    def _release(self, f: _Finger) -> None:
+        if f.gear is not None:
+            _pb().removeConstraint(f.gear, physicsClientId=self.ex.cid)
+            f.gear = None
+
+    def ramp(self, q_from, q_to, duration) -> None:
+        """A close from ``q_from`` towards the squeeze target ``q_to`` (joint space)."""
+        super().ramp(q_from, q_to, duration)
+        for f in self.fingers:
+            self._release(f)
+            p0, d0 = self.q_from[f.proximal], self.q_from[f.distal]
+            f.offset = float(d0 - self.coupling * p0)
+            f.m_from = float(p0)
+            f.m_to = float(max(self.q_to[f.proximal],
+                               (self.q_to[f.distal] - f.offset) / self.coupling))  # fmt: skip
+            f.hold, f.strain = None, 0
+            f.gear = self._gear(f.proximal, f.distal, self.coupling, f.offset)
+            self._free(f.distal)
+            m_span = abs(f.m_to - f.m_from)
+            self.vel_max[f.proximal] = max(self.vel_max[f.proximal], 2.5 * m_span / duration)
+            self.vel_max[f.distal] = max(self.vel_max[f.distal],
+                                         2.5 * self.coupling * m_span / duration)  # fmt: skip
+
+    def open(self, q_open, duration) -> None:
+        for f in self.fingers:
+            self._release(f)
+        super().open(q_open, duration)
+
+    def step(self, s) -> None:
+        pb, cid = _pb(), self.ex.cid
+        for li, w in self._weights:
+            com = pb.getLinkState(self.body, li, physicsClientId=cid)[0]
+            pb.applyExternalForce(self.body, li, w, com, pb.WORLD_FRAME, physicsClientId=cid)
+        q_cmd = self.q_from + s * (self.q_to - self.q_from)
+        for i in self.spread:  # one target, each finger its half of the spread motor
+            self._position(i, q_cmd[i], 0.5 * self.lim.spread)
+        for f in self.fingers:
+            if self.opening:
+                self._position(f.proximal, q_cmd[f.proximal], self.lim.clutch_hold)
+                self._position(f.distal, q_cmd[f.distal], self.lim.distal)
+            else:
+                self._finger(f, f.m_from + s * (f.m_to - f.m_from))
+
+    def _finger(self, f: _Finger, m) -> None:
+        """Command one finger at motor position ``m`` and update its clutch."""
+        hand, pb, cid = self.hand, _pb(), self.ex.cid
+        q_p, v_p, _, tau = pb.getJointState(self.body, int(self.ex._qi[f.proximal]),
+                                            physicsClientId=cid)  # fmt: skip
+        if f.hold is None:
+            self._position(f.proximal, min(m, float(hand.upper[f.proximal])), self.lim.finger)
+            stalled = (abs(tau) >= self.ex.params.breakaway_fraction * self.lim.finger
+                       and abs(v_p) < _STALL_SPEED)  # fmt: skip
+            f.strain = f.strain + 1 if stalled else 0
+            if f.strain < self.n_break:
+                return
+            self._release(f)  # TorqueSwitch breakaway
+            f.hold = float(q_p)
+        self._hold_proximal(f, q_p)
+        d_target = np.clip(self.coupling * m + f.offset, hand.lower[f.distal],
+                           hand.upper[f.distal])  # fmt: skip
+        self._position(f.distal, d_target, self.lim.distal)
+
+    def _hold_proximal(self, f: _Finger, q_p) -> None:
+        """The clutch after breakaway: the proximal link keeps pressing closed with the
+        torque it broke away at (``breakaway_fraction x finger``, the preload of the stopped
+        gear train, at most ``_PRELOAD_TRAVEL`` beyond the breakaway angle); back-driven open
+        by more than ``_BACKDRIVE_TOL`` it resists with up to ``clutch_hold`` (worm gear)."""
+        if q_p < f.hold - _BACKDRIVE_TOL:
+            self._position(f.proximal, f.hold, self.lim.clutch_hold)
+        else:
+            preload = self.ex.params.breakaway_fraction * self.lim.finger
+            target = min(f.hold + _PRELOAD_TRAVEL, float(self.hand.upper[f.proximal]))
+            self._position(f.proximal, target, preload)
+
+    @property
+    def broken_away(self) -> tuple:
+        """Per finger, whether its clutch has broken away."""
+        return tuple(f.hold is not None for f in self.fingers)
 
 
 # ---------------------------------------------------------------------------- helpers
@@ -368,6 +655,38 @@ class Executor:
         pos, quat = _pb().getBasePositionAndOrientation(hand_body, physicsClientId=self.cid)
         return _T(pos, quat) @ _inv(self._T_base_inertial)
 
+    def _touch(self, hand_body, obj_body, T_ww, approach, backoff):
+        """Back the wrist off (at most ``reach_tol``, 0.25 mm steps) until the hand touches
+        the object without overlapping it: a tolerated overlap left by the reach would make
+        the wrist press the fixtured object with whatever the contact solver builds up (tens
+        of N), which pushes the object out of the grasp at the release."""
+        extra, step = 0.0, 2.5e-4
+        while self._min_gap(hand_body, obj_body) < 0.0 and extra < self.params.reach_tol:
+            extra += step
+            T_ww = T_ww.copy()
+            T_ww[:3, 3] -= step * approach
+            self._set_wrist_reset(hand_body, T_ww)
+        return T_ww, backoff + extra
+
+    def _joint_positions(self, hand_body) -> np.ndarray:
+        """(n_joints,) current joint positions of the simulated hand."""
+        rows = _pb().getJointStates(hand_body, [int(i) for i in self._qi], physicsClientId=self.cid)
+        return np.array([r[0] for r in rows])
+
+    def _drive(self, hand_body) -> _JointDrive:
+        """The hand's motor model for this trial's body (Barrett transmission or joints)."""
+        return (_BarrettDrive if is_barrett(self.hand) else _JointDrive)(self, hand_body)
+
+    def _squeeze_target(self, q_goal) -> np.ndarray:
+        """(n_joints,) the planned ``q`` plus ``squeeze`` along each joint's closing direction
+        (also a joint the planner pre-set at its contact, e.g. a thumb placed on the object),
+        so a finger blocked by the object presses at its motor limit."""
+        hand, p = self.hand, self.params
+        direction = closing_directions(hand)
+        prismatic = np.array([j.kind == "prismatic" for j in hand.movable_joints])
+        extra = np.where(prismatic, p.squeeze_prismatic, p.squeeze)
+        return np.clip(q_goal + direction * extra, hand.lower, hand.upper)
+
     def _min_gap(self, a, b, dist=0.01) -> float:
         rows = _pb().getClosestPoints(a, b, dist, physicsClientId=self.cid)
         return min((r[8] for r in rows), default=dist)
@@ -489,6 +808,7 @@ class Executor:
             if any(self._min_gap(hand_body, e) < -p.reach_tol for e in env):
                 why = "every pre-grasp (planned, open, pre-shaped) overlaps the table"
                 continue
+            T_ww, backoff = self._touch(hand_body, obj_body, T_ww, approach, backoff)
             q_start, why = q_pre, ""
             break
         if why:
@@ -509,24 +829,8 @@ class Executor:
         pb.changeConstraint(fixture, opos, oquat, maxForce=1e4, physicsClientId=cid)
 
         # ---------------------------------------------------------- motor targets
-        # every closing joint squeezes, also one the planner pre-set at its contact (a
-        # thumb placed on the object): its direction is the hand's own closing direction
-        direction = closing_directions(hand)
-        prismatic = np.array([j.kind == "prismatic" for j in hand.movable_joints])
-        extra = np.where(prismatic, p.squeeze_prismatic, p.squeeze)
-        q_target = np.clip(q_goal + direction * extra, hand.lower, hand.upper)
-        # fast enough to follow the closing ramp (min-jerk peak rate = 1.875 x mean)
-        span = np.abs(q_target - q_start)
-        vel_max = np.maximum([float(j.velocity) for j in hand.movable_joints],
-                             2.5 * span / p.close_time)  # fmt: skip
-
-        def motors(q_cmd):
-            for i, qi in enumerate(self._qi):
-                pb.setJointMotorControl2(
-                    hand_body, int(qi), pb.POSITION_CONTROL, targetPosition=float(q_cmd[i]),
-                    force=float(self.tau_max[i]), positionGain=0.3, velocityGain=1.0,
-                    maxVelocity=vel_max[i], physicsClientId=cid,
-                )  # fmt: skip
+        drive = self._drive(hand_body)
+        drive.ramp(q_start, self._squeeze_target(q_goal), p.close_time)
 
         # ---------------------------------------------------------- timeline
         n_close = max(1, round(p.close_time / p.dt))
@@ -556,12 +860,12 @@ class Executor:
         window = round(p.drop_window / p.dt)
         dist_t = disturbance.times if disturbance is not None else None
         ang_tol = np.deg2rad(p.angle_tol_deg)
+        n_lag, n_block = 0, max(1, round(p.block_time / p.dt))
 
         for k in range(n_total):
             # --- phase and references
             if k < n_close:
                 phase = "close"
-                motors(q_start + _mj((k + 1) / n_close) * (q_target - q_start))
                 T_cmd = T_ww
             elif k < n_pre:
                 phase = "settle"
@@ -610,6 +914,7 @@ class Executor:
                 f_w = p.task_wrist_force if in_env and phase == "task" else p.wrist_max_force
                 pb.changeConstraint(wrist_c, pos, quat, maxForce=f_w,
                                     physicsClientId=cid)  # fmt: skip
+            drive.step(_mj((k + 1) / n_close))
             pb.stepSimulation(physicsClientId=cid)
             if k in frame_steps:
                 out_frames.append(((k - n_pre) * p.dt, phase, self._frame(obj_body, camera)))
@@ -623,7 +928,9 @@ class Executor:
             t_rel = (k - n_pre + 1) * p.dt
             record = k >= n_pre and (k - n_pre) % rec_every == 0
             if failure is None:
-                blocked = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
+                lagging = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
+                n_lag = n_lag + 1 if lagging else 0
+                blocked = n_lag >= n_block
                 pressed = phase == "task" and any(
                     sum(c[9] for c in pb.getContactPoints(hand_body, e, physicsClientId=cid))
                     > p.collision_force

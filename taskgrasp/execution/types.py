@@ -77,8 +77,10 @@ class ExecutionParams:
         planned pre-grasp nor the open hand clears the object and the table.
     reach_tol : float
         Overlap (m) of the pre-grasp with the object or table tolerated as touching.
-    block_tol : float
-        Wrist tracking error (m) that counts as the arm being blocked (``collision``).
+    block_tol, block_time : float
+        Wrist tracking error (m) that counts as the arm being blocked (``collision``) when it
+        lasts ``block_time`` s (a step in the reference, e.g. when the task starts from a
+        tool that settled in the hand, is caught up, not a block).
     collision_force : float
         Hand-environment normal force (N) that counts as a collision during the task.
     wrist_max_force : float
@@ -89,6 +91,14 @@ class ExecutionParams:
         own limit (Barrett ``f_max`` = 20 N). Setting it to ``k / n_fingers`` makes the
         fingers' total force match the scale ``k`` at which task coverage ``Q(G, k)`` is
         computed.
+    breakaway_fraction, breakaway_time : float
+        Barrett TorqueSwitch: a finger's clutch breaks away when its flexion motor has pressed
+        at ``breakaway_fraction`` of its torque limit for ``breakaway_time`` s (the proximal
+        link stopped by a contact or its joint limit, or the finger stalled); then the
+        proximal joint holds and the distal joint keeps closing (executor docstring).
+    gear_max_torque : float
+        Largest torque (N m) the Barrett transmission's gear constraints (distal = proximal /
+        3 while coupled; the two spreads equal) may transmit: a rigid gear train.
     task_wrist_force : float
         Its limit while performing a task in an environment, N (the demonstrator's hand-force
         limit of :class:`~taskgrasp.sim.demonstration.ControllerGains`): a compliant arm.
@@ -118,9 +128,13 @@ class ExecutionParams:
     preshapes: tuple = (0.3, 0.6, 0.85)
     reach_tol: float = 0.002
     block_tol: float = 0.02
+    block_time: float = 0.1
     collision_force: float = 5.0
     wrist_max_force: float = 500.0
     tip_force: float | None = None
+    breakaway_fraction: float = 0.9
+    breakaway_time: float = 0.02
+    gear_max_torque: float = 50.0
     task_wrist_force: float = 40.0
     record_hz: float = 50.0
     task_clearance: float = 0.0

@@ -157,14 +157,19 @@ def test_zero_wrench_replay_never_fails_a_static_hold(barrett, cylinder, cylinde
     still = TaskDisturbance("still", zero.times, zero.wrench,
                             np.repeat(np.eye(4)[None], len(zero.times), 0))  # fmt: skip
     held = 0
+    # one nominal pose for all three (the still motion's first pose would otherwise set it)
+    T_wo = np.eye(4)
+    T_wo[:3, :3] = np.asarray(cylinder.T_design_object)[:3, :3]
+    T_wo[2, 3] = 0.3
     with Executor(barrett, static) as ex_s, Executor(barrett, params) as ex:
-        for i, g in enumerate(cylinder_grasps[:4]):
+        for i, g in enumerate(cylinder_grasps):  # under the Barrett motor model 2 of 6 hold
             d = Perturbation().sample(np.random.default_rng(100 + i))
-            if not ex_s.execute(cylinder, g, support="none", draw=d).success:
+            if not ex_s.execute(cylinder, g, support="none", draw=d, T_world_object=T_wo).success:
                 continue
             held += 1
             for dist in (zero, still):
-                r = ex.execute(cylinder, g, support="none", draw=d, disturbance=dist)
+                r = ex.execute(cylinder, g, support="none", draw=d, disturbance=dist,
+                               T_world_object=T_wo)  # fmt: skip
                 assert r.success, (i, dist.name, r.message)
                 assert r.phase_trace[-1] == "task"
     assert held >= 2
