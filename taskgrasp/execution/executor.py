@@ -269,6 +269,9 @@ class _JointDrive:
     (0..1, min-jerk) of it and is called once per physics step.
     """
 
+    #: pybullet position gain (fraction of the position error corrected per step)
+    position_gain = 0.3
+
     def __init__(self, ex, body):
         self.ex, self.body = ex, body
         self.hand = ex.hand
@@ -297,7 +300,7 @@ class _JointDrive:
         pb = _pb()
         pb.setJointMotorControl2(
             self.body, int(self.ex._qi[i]), pb.POSITION_CONTROL, targetPosition=float(target),
-            force=float(force), positionGain=0.3, velocityGain=1.0,
+            force=float(force), positionGain=self.position_gain, velocityGain=1.0,
             maxVelocity=float(self.vel_max[i]), physicsClientId=self.ex.cid,
         )  # fmt: skip
 
@@ -351,6 +354,11 @@ class _BarrettDrive(_JointDrive):
     external ``-m g`` at each finger link's COM every step, as a hand controller compensates
     gravity), so the motor limits are the contact force budget at any ``tip_force``.
     """
+
+    #: Measured on a fingertip stalled against a fixed sphere: at gain 0.3 the contact
+    #: chatters and the distal motor's mean torque is 71 % of its limit (std 29 %); at 0.05 it
+    #: presses at the limit (std 0), so the tip force is the budget.
+    position_gain = 0.05
 
     def __init__(self, ex, body):
         super().__init__(ex, body)
@@ -635,6 +643,7 @@ class Executor:
             if info[2] != pb.JOINT_FIXED:
                 joint_idx[info[1].decode()] = i
         self._qi = np.array([joint_idx[n] for n in self.hand.joint_names], int)
+        self._link_index = {name: i for i, name in link_names.items()}
         for link in link_names:
             pb.changeDynamics(
                 hand,
@@ -667,6 +676,15 @@ class Executor:
             T_ww[:3, 3] -= step * approach
             self._set_wrist_reset(hand_body, T_ww)
         return T_ww, backoff + extra
+
+    def _link_pose(self, hand_body, link: str) -> np.ndarray:
+        """(4, 4) world pose of a hand link's URDF frame (its parent joint's frame)."""
+        i = self._link_index[link]
+        if i < 0:
+            return self._wrist(hand_body)
+        st = _pb().getLinkState(hand_body, i, computeForwardKinematics=True,
+                                physicsClientId=self.cid)  # fmt: skip
+        return _T(st[4], st[5])
 
     def _joint_positions(self, hand_body) -> np.ndarray:
         """(n_joints,) current joint positions of the simulated hand."""
