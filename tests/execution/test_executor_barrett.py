@@ -59,8 +59,9 @@ class PinnedHand:
             trace.append(self.ex._joint_positions(self.body))
         return np.array(trace)
 
-    def fixed_body(self, shape, size, position, R=np.eye(3)):
+    def fixed_body(self, shape, size, position, R=None):
         pb = self.pb
+        R = np.eye(3) if R is None else R
         if shape == "box":
             c = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(size),
                                         physicsClientId=self.cid)  # fmt: skip
