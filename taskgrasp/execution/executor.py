@@ -867,7 +867,7 @@ class Executor:
         out_frames: list = []
         self._cam_target = None
 
-        times, phases, slip_p, slip_a, ncon = [], [], [], [], []
+        times, phases, slip_p, slip_a, ncon, f_n = [], [], [], [], [], []
         T_ref_rel = None  # object pose in the wrist frame after the squeeze
         T_lift_end = None
         T_tool0_wrist = None
@@ -977,7 +977,9 @@ class Executor:
                     record = True
             n_c = -1
             if record or k + 1 >= end_step:
-                n_c = len(pb.getContactPoints(hand_body, obj_body, physicsClientId=cid))
+                cps = pb.getContactPoints(hand_body, obj_body, physicsClientId=cid)
+                n_c = len(cps)
+                f_n.append(float(sum(c[9] for c in cps)))
                 times.append(t_rel)
                 phases.append(phase)
                 slip_p.append(dp)
@@ -1001,12 +1003,24 @@ class Executor:
             slip_position=np.asarray(slip_p),
             slip_angle=np.asarray(slip_a),
             n_contacts=np.asarray(ncon, int),
+            normal_force=np.asarray(f_n),
             backoff=backoff,
             draw=draw,
             sim_seconds=sim_s,
             wall_seconds=time.perf_counter() - t_wall,
             frames=out_frames,
         )
+
+    def holds(self, obj, grasp, *, support: str = "none", T_world_object=None) -> ExecutionResult:
+        """The hold check: close, release, lift and hold ``grasp`` with no pose error
+        (:meth:`Perturbation.none`) and no task.
+
+        A grasp whose result is not a success *does not hold under the motor model*: report
+        it apart from task failures (its task trials measure the hand, not the task).
+        Parameters as :meth:`execute`.
+        """
+        return self.execute(obj, grasp, draw=Perturbation.none(), disturbance=None,
+                            support=support, T_world_object=T_world_object)  # fmt: skip
 
     def reach_failure(self, obj, grasp, **kwargs) -> str | None:
         """The reach failure message of ``grasp`` (None = reachable), see :meth:`execute`."""

@@ -370,6 +370,7 @@ class ExecutionResult:
     message : str
     times : (n,) s from the release;  phase_trace : (n,) phase names
     slip_position : (n,) m;  slip_angle : (n,) rad;  n_contacts : (n,) hand-object contacts
+    normal_force : (n,) N, sum of the hand-object contact normal forces (the squeeze)
     final_position, final_angle : float
         Slip at the end of the trace (m, rad).
     max_position, max_angle : float
@@ -395,6 +396,7 @@ class ExecutionResult:
     draw: PerturbationDraw
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
+    normal_force: np.ndarray = field(default_factory=lambda: np.zeros(0))
     frames: list = field(default_factory=list, repr=False)
 
     @property
