@@ -470,6 +470,184 @@ class _BarrettDrive(_JointDrive):
         return tuple(f.hold is not None for f in self.fingers)
 
 
+# ---------------------------------------------------------------------------- ratchet
+@dataclass(frozen=True)
+class RotationStrokes:
+    """A recorded motion's rotation about its turning axis, cut into wrist strokes.
+
+    Attributes
+    ----------
+    axis : (3,) unit turning axis in the tool frame (the direction of the net rotation)
+    phi : (N,) rad, the unwrapped turning angle about ``axis`` at each sample (``phi[0] = 0``)
+    ends : tuple of int
+        Sample indices at which a stroke ends and the hand regrasps (the last stroke ends with
+        the motion and is not listed).
+    angles : tuple of float
+        The tool's turning angle (rad) over each stroke that ends in ``ends``: the wrist
+        returns by it during the regrasp.
+    """
+
+    axis: np.ndarray
+    phi: np.ndarray
+    ends: tuple
+    angles: tuple
+
+
+def rotation_strokes(T_task_tool, wrist_range: float | None) -> RotationStrokes:
+    """Cut a recorded tool motion into strokes of at most ``wrist_range`` rad of turning.
+
+    The per-sample rotation vectors ``log(R_{i-1}^T R_i)`` (tool frame) give the turning axis
+    (their normalised sum) and the turning angle ``phi`` (their running sum projected on it).
+    A stroke ends at the last sample before ``|phi - phi_stroke_start|`` exceeds
+    ``wrist_range``; ``None`` (or a motion that never turns that far) gives one stroke.
+
+    Parameters
+    ----------
+    T_task_tool : (N, 4, 4) recorded tool poses
+    wrist_range : float or None
+        rad.
+    """
+    from scipy.spatial.transform import Rotation
+
+    T = np.asarray(T_task_tool, float)
+    R = T[:, :3, :3]
+    inc = Rotation.from_matrix(np.einsum("nji,njk->nik", R[:-1], R[1:])).as_rotvec()
+    net = inc.sum(axis=0) if len(inc) else np.zeros(3)
+    if np.linalg.norm(net) < 1e-9:
+        return RotationStrokes(np.array([0.0, 0.0, 1.0]), np.zeros(len(T)), (), ())
+    axis = net / np.linalg.norm(net)
+    phi = np.concatenate([[0.0], np.cumsum(inc @ axis)])
+    ends, angles, start = [], [], 0
+    if wrist_range is not None:
+        for i in range(1, len(phi)):
+            if abs(phi[i] - phi[start]) > wrist_range and i - 1 > start:
+                ends.append(i - 1)  # the last sample within the range
+                angles.append(float(phi[i - 1] - phi[start]))
+                start = i - 1
+    return RotationStrokes(axis, phi, tuple(ends), tuple(angles))
+
+
+#: Stages of a regrasp, in order (the phase name is ``regrasp``).
+_REGRASP_STAGES = ("open", "return", "close", "settle")
+
+
+@dataclass(frozen=True)
+class _TaskSchedule:
+    """Per physics step of the task phase: the recorded sample, the stage, its progress."""
+
+    sample: np.ndarray  # (n,) recorded sample index in use
+    stage: tuple  # (n,) "move" or a regrasp stage
+    u: np.ndarray  # (n,) progress in the stage, (j + 1) / n_stage
+    regrasp: np.ndarray  # (n,) index of the regrasp in progress (or done), -1 before any
+    first: np.ndarray  # (n,) bool, the first step of a regrasp stage
+    strokes: RotationStrokes | None
+
+
+def _task_schedule(disturbance: TaskDisturbance, p: ExecutionParams) -> _TaskSchedule:
+    """The task phase's steps: the recorded motion at ``dt``, with a regrasp inserted at every
+    stroke end (:func:`rotation_strokes` with ``wrist_range_deg``)."""
+    t = disturbance.times
+    n_move = round(disturbance.duration / p.dt)
+    idx = np.minimum(np.searchsorted(t, (np.arange(n_move) + 1) * p.dt - 1e-12), len(t) - 1)
+    strokes = None
+    ends: tuple = ()
+    if disturbance.T_task_tool is not None:
+        rng = None if p.wrist_range_deg is None else np.deg2rad(p.wrist_range_deg)
+        strokes = rotation_strokes(disturbance.T_task_tool, rng)
+        ends = strokes.ends
+    n_stage = dict(zip(_REGRASP_STAGES, (
+        round(p.regrasp_open_time / p.dt), round(p.regrasp_return_time / p.dt),
+        round(p.close_time / p.dt), round(p.settle_time / p.dt),
+    ), strict=True))  # fmt: skip
+    rows = []  # (sample, stage, u, regrasp, first)
+    r = 0
+    for i in idx:
+        rows.append((i, "move", 1.0, r - 1, False))
+        if r < len(ends) and i >= ends[r]:
+            for name in _REGRASP_STAGES:
+                n = max(1, n_stage[name])
+                rows += [(i, name, (j + 1) / n, r, j == 0) for j in range(n)]
+            r += 1
+    sample, stage, u, regrasp, first = zip(*rows, strict=True)
+    return _TaskSchedule(np.asarray(sample, int), stage, np.asarray(u),
+                         np.asarray(regrasp, int), np.asarray(first, bool),
+                         strokes)  # fmt: skip
+
+
+class _WristTurn:
+    """The wrist's accumulated (unwrapped) rotation from its first pose: the norm of the sum
+    of its per-step rotation vectors (world frame), so turns beyond 180 deg count."""
+
+    def __init__(self):
+        self.R_prev = None
+        self.total = np.zeros(3)
+        self.max_angle = 0.0
+
+    def update(self, R) -> None:
+        from scipy.spatial.transform import Rotation
+
+        if self.R_prev is not None:
+            self.total += Rotation.from_matrix(R @ self.R_prev.T).as_rotvec()
+            self.max_angle = max(self.max_angle, float(np.linalg.norm(self.total)))
+        self.R_prev = np.array(R, float)
+
+
+def _rotate_about(T, centre, axis, angle) -> np.ndarray:
+    """``T`` (4, 4, world) turned by ``angle`` rad about the world line (centre, axis)."""
+    from scipy.spatial.transform import Rotation
+
+    R = Rotation.from_rotvec(np.asarray(axis, float) * angle).as_matrix()
+    out = T.copy()
+    out[:3, :3] = R @ T[:3, :3]
+    out[:3, 3] = centre + R @ (T[:3, 3] - centre)
+    return out
+
+
+class _Regrasp:
+    """One ratchet regrasp: the environment holds the tool (a fixture at its current pose, as
+    the socket holds the bulb), the hand opens to its pre-grasp, the wrist turns back by the
+    stroke's angle about the tool's turning axis, the hand re-closes (the same grasp relative
+    to the tool, turned back about its axis: valid for tools symmetric about that axis) and
+    the fixture releases while the tool settles into the grasp."""
+
+    def __init__(self, ex, obj_body, drive, q_open, q_squeeze):
+        self.ex, self.obj, self.drive = ex, obj_body, drive
+        self.q_open, self.q_squeeze = q_open, q_squeeze
+        self.fixture = None
+        self.T0 = None
+        self.centre = self.axis_w = None
+
+    def step(self, stage, u, first, T_cmd, angle, axis_tool):
+        """(wrist command (4, 4), drive fraction) of one step of ``stage`` (progress ``u``,
+        ``first`` step), turning back by ``angle`` rad about ``axis_tool`` (tool frame)."""
+        pb, cid, p = _pb(), self.ex.cid, self.ex.params
+        if stage == "open":
+            if first:
+                T_o = self.ex._obj_pose(self.obj)
+                pos, quat = _pq(T_o)
+                self.fixture = pb.createConstraint(
+                    self.obj, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], pos,
+                    childFrameOrientation=quat, physicsClientId=cid,
+                )  # fmt: skip
+                pb.changeConstraint(self.fixture, pos, quat, maxForce=1e4, physicsClientId=cid)
+                self.drive.open(self.q_open, p.regrasp_open_time)
+                self.T0 = T_cmd.copy()
+                self.centre, self.axis_w = T_o[:3, 3], T_o[:3, :3] @ axis_tool
+            return self.T0, _mj(u)
+        if stage == "return":
+            return _rotate_about(self.T0, self.centre, self.axis_w, -angle * _mj(u)), 1.0
+        T_back = _rotate_about(self.T0, self.centre, self.axis_w, -angle)
+        if stage == "close":
+            if first:
+                q_now = self.ex._joint_positions(self.drive.body)
+                self.drive.ramp(q_now, self.q_squeeze, p.close_time)
+            return T_back, _mj(u)
+        if first and self.fixture is not None:  # settle: the environment lets go
+            pb.removeConstraint(self.fixture, physicsClientId=cid)
+            self.fixture = None
+        return T_back, 1.0
+
+
 # ---------------------------------------------------------------------------- helpers
 def _R_quat(R) -> list:
     """Scalar-last quaternion of a rotation matrix (Shepperd's method)."""
@@ -849,15 +1027,17 @@ class Executor:
         # ---------------------------------------------------------- motor targets
         drive = self._drive(hand_body)
         drive.ramp(q_start, self._squeeze_target(q_goal), p.close_time)
+        ratchet = _Regrasp(self, obj_body, drive, q_start, self._squeeze_target(q_goal))
 
         # ---------------------------------------------------------- timeline
         n_close = max(1, round(p.close_time / p.dt))
         n_settle = round(p.settle_time / p.dt)
         n_lift = 0 if in_env else round(p.lift_time / p.dt)
         n_hold = 0 if in_env else round(p.hold_time / p.dt)
-        n_task = 0
+        n_task, sched = 0, None
         if disturbance is not None:
-            n_task = round(disturbance.duration / p.dt)
+            sched = _task_schedule(disturbance, p)
+            n_task = len(sched.sample)
         n_pre = n_close + n_settle
         n_total = n_pre + n_lift + n_hold + n_task
         rec_every = max(1, round(1.0 / (p.record_hz * p.dt)))
@@ -876,12 +1056,13 @@ class Executor:
         message = ""
         end_step = n_total
         window = round(p.drop_window / p.dt)
-        dist_t = disturbance.times if disturbance is not None else None
         ang_tol = np.deg2rad(p.angle_tol_deg)
         n_lag, n_block = 0, max(1, round(p.block_time / p.dt))
+        wrist_turn, n_regrasps = _WristTurn(), 0
 
         for k in range(n_total):
             # --- phase and references
+            s_drive = _mj((k + 1) / n_close)
             if k < n_close:
                 phase = "close"
                 T_cmd = T_ww
@@ -893,12 +1074,16 @@ class Executor:
                 u = _mj((k - n_pre + 1) / max(n_lift, 1))
                 T_cmd = T_ww.copy()
                 T_cmd[2, 3] += p.lift_height * u
+            elif sched.stage[j := k - n_pre - n_lift - n_hold] != "move":
+                phase = "regrasp"
+                st = sched.strokes
+                T_cmd, s_drive = ratchet.step(sched.stage[j], sched.u[j], sched.first[j], T_cmd,
+                                              st.angles[sched.regrasp[j]], st.axis)  # fmt: skip
             else:
                 phase = "task"
                 if T_lift_end is None:
                     T_lift_end = T_cmd.copy()
-                t = (k - n_pre - n_lift - n_hold + 1) * p.dt
-                i = min(int(np.searchsorted(dist_t, t - 1e-12)), len(dist_t) - 1)
+                i = int(sched.sample[j])
                 if disturbance.T_task_tool is not None:
                     if T_tool0_wrist is None:  # relocalise the tool in the hand
                         T_o = self._obj_pose(obj_body)
@@ -932,7 +1117,7 @@ class Executor:
                 f_w = p.task_wrist_force if in_env and phase == "task" else p.wrist_max_force
                 pb.changeConstraint(wrist_c, pos, quat, maxForce=f_w,
                                     physicsClientId=cid)  # fmt: skip
-            drive.step(_mj((k + 1) / n_close))
+            drive.step(s_drive)
             pb.stepSimulation(physicsClientId=cid)
             if k in frame_steps:
                 out_frames.append(((k - n_pre) * p.dt, phase, self._frame(obj_body, camera)))
@@ -940,11 +1125,21 @@ class Executor:
                 continue
             # --- monitor (while settling: against the pose at the release)
             T_w = self._wrist(hand_body)
+            if phase in ("task", "regrasp"):
+                wrist_turn.update(T_w[:3, :3])
+            if phase == "regrasp" and sched.stage[j] == "settle" and sched.u[j] >= 1.0:
+                # the regrasped tool: new slip reference, relocalised in the hand
+                T_o = self._obj_pose(obj_body)
+                T_ref_rel = _inv(T_w) @ T_o
+                T_tool0_wrist = _inv(T_o) @ T_w
+                if not in_env:
+                    T_world_task = T_o @ _inv(disturbance.T_task_tool[int(sched.sample[j])])
+                n_regrasps += 1
             rel = _inv(T_w) @ self._obj_pose(obj_body)
             dp = float(np.linalg.norm(rel[:3, 3] - T_ref_rel[:3, 3]))
             da = _angle(T_ref_rel[:3, :3].T @ rel[:3, :3])
             t_rel = (k - n_pre + 1) * p.dt
-            record = k >= n_pre and (k - n_pre) % rec_every == 0
+            record = k >= n_pre and (k - n_pre) % rec_every == 0 and phase != "regrasp"
             if failure is None:
                 lagging = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
                 n_lag = n_lag + 1 if lagging else 0
@@ -963,6 +1158,8 @@ class Executor:
                     )
                     end_step = k + 1
                     record = True
+                elif phase == "regrasp":  # the environment holds the tool, the hand opens
+                    pass
                 elif (dp > p.pos_tol or da > ang_tol) if k >= n_pre else dp > p.settle_tol:
                     phase_fail, fail_time = phase, t_rel
                     failure = "pending"
@@ -1004,6 +1201,8 @@ class Executor:
             slip_angle=np.asarray(slip_a),
             n_contacts=np.asarray(ncon, int),
             normal_force=np.asarray(f_n),
+            max_wrist_rotation=wrist_turn.max_angle,
+            regrasps=n_regrasps,
             backoff=backoff,
             draw=draw,
             sim_seconds=sim_s,

@@ -99,6 +99,16 @@ class ExecutionParams:
     gear_max_torque : float
         Largest torque (N m) the Barrett transmission's gear constraints (distal = proximal /
         3 while coupled; the two spreads equal) may transmit: a rigid gear train.
+    wrist_range_deg : float or None
+        Range of the wrist's turning (deg): a recorded motion that turns the tool further is
+        performed as a ratchet (strokes of at most this turning, each followed by a regrasp:
+        the environment holds the tool, the hand opens, the wrist turns back, the hand
+        re-closes; see the executor). 180 deg: a stroke any of the project's arms can make
+        from anywhere in its last joint's range (PUMA 560 J6 +-266 deg, FANUC J6 +-360 deg,
+        MODELS.md) and a hand-sized twist. ``None``: unlimited (the hand turns with the tool).
+    regrasp_open_time, regrasp_return_time : float
+        Durations (s) of a regrasp's opening and of the wrist's return; it then re-closes in
+        ``close_time`` and settles for ``settle_time``.
     task_wrist_force : float
         Its limit while performing a task in an environment, N (the demonstrator's hand-force
         limit of :class:`~taskgrasp.sim.demonstration.ControllerGains`): a compliant arm.
@@ -135,6 +145,9 @@ class ExecutionParams:
     breakaway_fraction: float = 0.9
     breakaway_time: float = 0.02
     gear_max_torque: float = 50.0
+    wrist_range_deg: float | None = 180.0
+    regrasp_open_time: float = 0.5
+    regrasp_return_time: float = 1.0
     task_wrist_force: float = 40.0
     record_hz: float = 50.0
     task_clearance: float = 0.0
@@ -153,6 +166,12 @@ class ExecutionParams:
                 raise ExecutionInputError(
                     f"ExecutionParams.{name} must be a finite number >= 0; found {v!r}."
                 )
+        w = self.wrist_range_deg
+        if w is not None and not (np.isfinite(w) and w > 0):
+            raise ExecutionInputError(
+                f"ExecutionParams.wrist_range_deg must be a positive angle in deg or None "
+                f"(unlimited); found {w!r}."
+            )
 
 
 @dataclass(frozen=True)
@@ -371,6 +390,11 @@ class ExecutionResult:
     times : (n,) s from the release;  phase_trace : (n,) phase names
     slip_position : (n,) m;  slip_angle : (n,) rad;  n_contacts : (n,) hand-object contacts
     normal_force : (n,) N, sum of the hand-object contact normal forces (the squeeze)
+    max_wrist_rotation : float
+        Largest accumulated (unwrapped) rotation of the wrist from its pose at the task
+        start, rad (0 without a task).
+    regrasps : int
+        Ratchet regrasps performed (``ExecutionParams.wrist_range_deg``).
     final_position, final_angle : float
         Slip at the end of the trace (m, rad).
     max_position, max_angle : float
@@ -397,6 +421,8 @@ class ExecutionResult:
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
     normal_force: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    max_wrist_rotation: float = 0.0
+    regrasps: int = 0
     frames: list = field(default_factory=list, repr=False)
 
     @property
@@ -431,6 +457,8 @@ class ExecutionResult:
             "friction_scale": self.draw.friction_scale,
             "mass_scale": self.draw.mass_scale,
             "backoff_mm": 1e3 * self.backoff,
+            "max_wrist_rotation_deg": np.rad2deg(self.max_wrist_rotation),
+            "regrasps": self.regrasps,
             "sim_s": self.sim_seconds,
             "wall_s": self.wall_seconds,
         }
