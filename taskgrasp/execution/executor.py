@@ -38,6 +38,26 @@ Phases (times in :class:`ExecutionParams`)
    (:mod:`~taskgrasp.sim.environments`: table, strip, socket thread), no lift, and the wrist
    follows the TMS with a compliant force limit (``task_wrist_force``).
 
+Turning tasks: the ratchet (``wrist_range_deg``, default 180 deg)
+------------------------------------------------------------------
+A recorded motion that turns the tool beyond the wrist's range (bulb screwing: 4.6 turns) is
+cut into strokes (:func:`rotation_strokes`: the turning axis and angle from the recorded
+rotations). After each stroke the environment holds the tool (a fixture at its current pose,
+as the socket holds the bulb), the hand opens to its pre-grasp, the wrist turns back by the
+stroke's angle about the tool's turning axis (through its COM), the hand re-closes (the same
+grasp relative to the tool, turned back about its axis: valid for tools symmetric about that
+axis) and the fixture lets go while the tool settles; the slip is then re-referenced, the
+tool relocalised in the hand, and the motion and the wrench replay continue from the stroke's
+end. Each stroke replays its recorded time through a warp that starts and ends at rest
+(``stroke_ramp_time``). No slip is checked during a regrasp (phase ``regrasp``, not in the
+trace); a blocked wrist still fails. ``ExecutionResult.max_wrist_rotation`` (the wrist's
+unwrapped rotation from the task start) and ``regrasps`` report it.
+
+Hold check
+----------
+:meth:`Executor.holds` lifts and holds a grasp with no pose error and no task: a grasp that
+fails it does not hold under the motor model, to be reported apart from task failures.
+
 Success and failure
 -------------------
 Slip = the object's pose in the wrist frame relative to the grasp reference: position change
@@ -545,10 +565,14 @@ class _TaskSchedule:
 
 def _task_schedule(disturbance: TaskDisturbance, p: ExecutionParams) -> _TaskSchedule:
     """The task phase's steps: the recorded motion at ``dt``, with a regrasp inserted at every
-    stroke end (:func:`rotation_strokes` with ``wrist_range_deg``)."""
+    stroke end (:func:`rotation_strokes` with ``wrist_range_deg``).
+
+    With regrasps, each stroke replays its recorded span of time through a time warp
+    (:func:`_stroke_times`) that starts and ends at rest (a robot stops to regrasp; resuming
+    the recorded motion at full speed from rest would jerk the tool in the hand), with the
+    recorded rate in between; the motion's path and the wrench at each point of it are kept.
+    """
     t = disturbance.times
-    n_move = round(disturbance.duration / p.dt)
-    idx = np.minimum(np.searchsorted(t, (np.arange(n_move) + 1) * p.dt - 1e-12), len(t) - 1)
     strokes = None
     ends: tuple = ()
     if disturbance.T_task_tool is not None:
@@ -559,19 +583,37 @@ def _task_schedule(disturbance: TaskDisturbance, p: ExecutionParams) -> _TaskSch
         round(p.regrasp_open_time / p.dt), round(p.regrasp_return_time / p.dt),
         round(p.close_time / p.dt), round(p.settle_time / p.dt),
     ), strict=True))  # fmt: skip
+    bounds = [0.0, *(float(t[e]) for e in ends), disturbance.duration]
     rows = []  # (sample, stage, u, regrasp, first)
-    r = 0
-    for i in idx:
-        rows.append((i, "move", 1.0, r - 1, False))
-        if r < len(ends) and i >= ends[r]:
+    for r, (t_a, t_b) in enumerate(zip(bounds[:-1], bounds[1:], strict=True)):
+        if ends:
+            tau = _stroke_times(t_a, t_b, p.stroke_ramp_time, p.dt)
+        else:
+            tau = (np.arange(max(1, round(t_b / p.dt))) + 1) * p.dt
+        idx = np.minimum(np.searchsorted(t, tau - 1e-12), len(t) - 1)
+        rows += [(int(i), "move", 1.0, r - 1, False) for i in idx]
+        if r < len(ends):
             for name in _REGRASP_STAGES:
-                n = max(1, n_stage[name])
-                rows += [(i, name, (j + 1) / n, r, j == 0) for j in range(n)]
-            r += 1
+                n_s = max(1, n_stage[name])
+                rows += [(int(ends[r]), name, (k + 1) / n_s, r, k == 0) for k in range(n_s)]
     sample, stage, u, regrasp, first = zip(*rows, strict=True)
     return _TaskSchedule(np.asarray(sample, int), stage, np.asarray(u),
                          np.asarray(regrasp, int), np.asarray(first, bool),
                          strokes)  # fmt: skip
+
+
+def _stroke_times(t_a, t_b, ramp, dt) -> np.ndarray:
+    """Recorded times (s) at the physics steps of a stroke replaying ``[t_a, t_b]``: the
+    replay rate rises from 0 to 1 over ``ramp`` s (min-jerk), stays at 1 and falls back to 0
+    over the last ``ramp`` s; the stroke lasts ``t_b - t_a + ramp`` s (a ramp covers half
+    its time). Shorter strokes use ``ramp = (t_b - t_a) / 2``."""
+    span = t_b - t_a
+    ramp = min(ramp, span / 2.0)
+    n = max(1, round((span + ramp) / dt))
+    sigma = (np.arange(n) + 0.5) * dt
+    rate = np.minimum(_mj(sigma / max(ramp, 1e-12)), _mj((n * dt - sigma) / max(ramp, 1e-12)))
+    tau = np.cumsum(rate)
+    return t_a + span * tau / tau[-1]
 
 
 class _WristTurn:

@@ -109,6 +109,9 @@ class ExecutionParams:
     regrasp_open_time, regrasp_return_time : float
         Durations (s) of a regrasp's opening and of the wrist's return; it then re-closes in
         ``close_time`` and settles for ``settle_time``.
+    stroke_ramp_time : float
+        A ratchet stroke starts and ends at rest: its replay rate ramps up over this time (s)
+        to the recorded rate and down again at its end (adds this time per stroke).
     task_wrist_force : float
         Its limit while performing a task in an environment, N (the demonstrator's hand-force
         limit of :class:`~taskgrasp.sim.demonstration.ControllerGains`): a compliant arm.
@@ -148,6 +151,7 @@ class ExecutionParams:
     wrist_range_deg: float | None = 180.0
     regrasp_open_time: float = 0.5
     regrasp_return_time: float = 1.0
+    stroke_ramp_time: float = 0.2
     task_wrist_force: float = 40.0
     record_hz: float = 50.0
     task_clearance: float = 0.0

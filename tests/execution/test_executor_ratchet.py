@@ -50,6 +50,17 @@ def test_rotation_strokes_cut_the_turning_at_the_wrist_range():
         ExecutionParams(wrist_range_deg=0.0)
 
 
+def test_a_stroke_starts_and_ends_at_rest_with_the_recorded_rate_between():
+    from taskgrasp.execution.executor import _stroke_times
+
+    dt = 1 / 240
+    tau = _stroke_times(1.0, 2.0, 0.2, dt)
+    rate = np.diff(np.concatenate([[1.0], tau])) / dt  # recorded s per simulated s
+    assert len(tau) == round(1.2 / dt) and tau[-1] == pytest.approx(2.0, abs=1e-12)
+    assert np.all(rate >= 0) and rate[0] < 0.01 and rate[-1] < 0.01
+    np.testing.assert_allclose(rate[len(rate) // 2], 1.0, rtol=1e-3)  # recorded speed
+
+
 @pytest.fixture(scope="module")
 def bulb_grasp():
     """The first sampled grasp of the light bulb that holds in the hand (hold check)."""
