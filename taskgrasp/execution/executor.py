@@ -155,10 +155,15 @@ __all__ = [
     "Perturbation",
     "PerturbationDraw",
     "TaskDisturbance",
+    "BarrettMotorLimits",
+    "RotationStrokes",
+    "barrett_motor_limits",
     "closing_directions",
     "execute_grasp",
+    "is_barrett",
     "joint_torque_limits",
     "performed_task",
+    "rotation_strokes",
     "task_disturbance",
 ]
 
@@ -734,6 +739,19 @@ def _mj(u):
     return u**3 * (10 - 15 * u + 6 * u**2)
 
 
+def _nominal_pose(obj, disturbance=None) -> np.ndarray:
+    """(4, 4) default nominal object pose: the disturbance's first recorded orientation (or
+    the upright design pose), lowest point 0.3 m above the world origin."""
+    T = np.eye(4)
+    if disturbance is not None and disturbance.T_task_tool is not None:
+        T[:3, :3] = disturbance.T_task_tool[0, :3, :3]
+    else:
+        T[:3, :3] = np.asarray(obj.T_design_object)[:3, :3]
+    v = np.asarray(obj.mesh.vertices) @ T[:3, :3].T
+    T[:3, 3] = [0.0, 0.0, 0.3 - v[:, 2].min()]
+    return T
+
+
 def _grasp_fields(grasp):
     """``(T_object_wrist, q_start, q)`` of a PlannedGrasp / GraspResult / mapping."""
     get = grasp.get if isinstance(grasp, dict) else lambda k: getattr(grasp, k, None)
@@ -980,13 +998,7 @@ class Executor:
         # nominal object pose in the world
         support_z = None
         if T_world_object is None:
-            T_world_object = np.eye(4)
-            if disturbance is not None and disturbance.T_task_tool is not None:
-                T_world_object[:3, :3] = disturbance.T_task_tool[0, :3, :3]
-            else:
-                T_world_object[:3, :3] = np.asarray(obj.T_design_object)[:3, :3]
-            v = np.asarray(obj.mesh.vertices) @ T_world_object[:3, :3].T
-            T_world_object[:3, 3] = [0.0, 0.0, 0.3 - v[:, 2].min()]
+            T_world_object = _nominal_pose(obj, disturbance)
         in_env = disturbance is not None and disturbance.environment is not None
         if in_env:  # the task frame is the world: the tool starts at its first recorded pose
             T_world_object = np.asarray(disturbance.T_task_tool[0], float)
@@ -1252,14 +1264,20 @@ class Executor:
             frames=out_frames,
         )
 
-    def holds(self, obj, grasp, *, support: str = "none", T_world_object=None) -> ExecutionResult:
+    def holds(
+        self, obj, grasp, *, support: str = "none", T_world_object=None, like=None
+    ) -> ExecutionResult:
         """The hold check: close, release, lift and hold ``grasp`` with no pose error
         (:meth:`Perturbation.none`) and no task.
 
         A grasp whose result is not a success *does not hold under the motor model*: report
         it apart from task failures (its task trials measure the hand, not the task).
-        Parameters as :meth:`execute`.
+        ``like`` (a :class:`TaskDisturbance`): hold the object in the nominal pose that task's
+        replay starts from (its first recorded orientation), since gravity's direction in the
+        grasp decides; else ``T_world_object`` or the design pose, as :meth:`execute`.
         """
+        if T_world_object is None and like is not None and like.environment is None:
+            T_world_object = _nominal_pose(obj, like)
         return self.execute(obj, grasp, draw=Perturbation.none(), disturbance=None,
                             support=support, T_world_object=T_world_object)  # fmt: skip
 

@@ -95,6 +95,7 @@ def test_a_multi_turn_motion_is_performed_as_a_ratchet_within_the_wrist_range(bu
     T[:, :3, 3] = [0.0, 0.0, 0.3]
     task = TaskDisturbance("two turns", times, np.zeros((len(times), 6)), T, "synthetic")
     with Executor(hand, ExecutionParams(hold_time=0.3)) as ex:
+        assert ex.holds(bulb, g, like=task).success  # held in the task's start orientation
         r = ex.execute(bulb, g, disturbance=task, support="none")
     assert r.success, r.message
     assert r.regrasps == 3
