@@ -915,6 +915,26 @@ class Executor:
             self._set_wrist_reset(hand_body, T_ww)
         return T_ww, backoff + extra
 
+    def _apply_task_wrench(self, obj_body, w) -> None:
+        """Apply the replayed wrench ``w`` (6,) (tool frame, about the COM) to the object for
+        one step, and the environment's virtual force law (the socket thread) if any."""
+        pb, cid = _pb(), self.cid
+        pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
+        R_o = _quat_to_R(quat_o)
+        pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o), pb.WORLD_FRAME,
+                              physicsClientId=cid)  # fmt: skip
+        pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,
+                               physicsClientId=cid)  # fmt: skip
+        if self._environment is not None and self._environment.virtual is not None:
+            v_o, w_o = pb.getBaseVelocity(obj_body, physicsClientId=cid)
+            f_v, tau_v, _ = self._environment.virtual(
+                np.asarray(pos_o), R_o, np.asarray(v_o), np.asarray(w_o)
+            )
+            pb.applyExternalForce(obj_body, -1, list(f_v), list(pos_o), pb.WORLD_FRAME,
+                                  physicsClientId=cid)  # fmt: skip
+            pb.applyExternalTorque(obj_body, -1, list(tau_v), pb.WORLD_FRAME,
+                                   physicsClientId=cid)  # fmt: skip
+
     def _link_pose(self, hand_body, link: str) -> np.ndarray:
         """(4, 4) world pose of a hand link's URDF frame (its parent joint's frame)."""
         i = self._link_index[link]
@@ -1145,22 +1165,7 @@ class Executor:
                         T_world_task = (np.eye(4) if in_env else
                                         T_o @ _inv(disturbance.T_task_tool[0]))  # fmt: skip
                     T_cmd = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
-                w = disturbance.wrench[i]
-                pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
-                R_o = _quat_to_R(quat_o)
-                pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o),
-                                      pb.WORLD_FRAME, physicsClientId=cid)  # fmt: skip
-                pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,
-                                       physicsClientId=cid)  # fmt: skip
-                if self._environment is not None and self._environment.virtual is not None:
-                    v_o, w_o = pb.getBaseVelocity(obj_body, physicsClientId=cid)
-                    f_v, tau_v, _ = self._environment.virtual(
-                        np.asarray(pos_o), R_o, np.asarray(v_o), np.asarray(w_o)
-                    )
-                    pb.applyExternalForce(obj_body, -1, list(f_v), list(pos_o), pb.WORLD_FRAME,
-                                          physicsClientId=cid)  # fmt: skip
-                    pb.applyExternalTorque(obj_body, -1, list(tau_v), pb.WORLD_FRAME,
-                                           physicsClientId=cid)  # fmt: skip
+                self._apply_task_wrench(obj_body, disturbance.wrench[i])
             if k == n_close:  # release the fixture: the object settles into the grasp
                 T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
                 pb.removeConstraint(fixture, physicsClientId=cid)
