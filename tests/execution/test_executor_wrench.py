@@ -126,3 +126,20 @@ def test_the_hold_check_separates_a_grasp_that_holds_from_one_that_does_not(
     per_newton = float(ok.normal_force.mean()) / TIP_FORCE
     tip_star = cylinder.mass * 9.81 / (MU * per_newton)
     assert 0.3 < tip_star < TIP_FORCE, tip_star
+
+
+def test_the_squeeze_scales_linearly_with_the_fingertip_budget(
+    barrett, cylinder, T_wo, axial_grasp
+):
+    """Every motor limit is proportional to tip_force and the finger weights are compensated,
+    so the hold's total normal force is too (measured 7.4 N per N of tip_force at 0.7, 1, 2
+    and 20 N, within 2 %): one hold check calibrates the tip_force that makes the executed
+    squeeze equal a planner's k (tip_force = k x 1 N / squeeze(1 N)). 5 %: contact solver
+    noise of the time-averaged sum."""
+    squeeze = {}
+    for tip in (1.0, 4.0):
+        with Executor(barrett, ExecutionParams(tip_force=tip, hold_time=0.5)) as ex:
+            r = ex.holds(cylinder, axial_grasp, T_world_object=T_wo)
+        assert r.success, r.message
+        squeeze[tip] = float(r.normal_force[r.phase_trace == "lift"].mean())
+    assert squeeze[4.0] / squeeze[1.0] == pytest.approx(4.0, rel=0.05)
