@@ -8,8 +8,9 @@ Bodies
 ------
 - **Hand**: the URDF of :func:`~taskgrasp.models.hands.hand_urdf` (its link masses and
   inertias), loaded with a *free* base held by a fixed constraint whose child frame is moved
-  every step: a stiff, force-limited position-controlled wrist (the arm). Its joints are driven
-  by ``POSITION_CONTROL`` motors whose torque limits match the hand (:func:`joint_torque_limits`).
+  every step: a stiff, force-limited position-controlled wrist (the arm). The Barrett is driven
+  by its motor model (4 motors, coupling, clutch: below); other hands by one
+  ``POSITION_CONTROL`` motor per joint at the hand's limits (:func:`joint_torque_limits`).
 - **Object**: a dynamic body with its library mass and principal inertia (the object frame is
   the principal frame, COM at the origin), collision shape = a compound of its convex parts.
 - **Support**: ``"table"`` (lift trials) puts a table top under the object at its upright design
@@ -20,13 +21,15 @@ Phases (times in :class:`ExecutionParams`)
 1. *reach*: the object is placed at its nominal pose times a seeded error
    (:class:`Perturbation`); the wrist goes to the planned pose with the pre-grasp posture. If
    the hand then overlaps the object, the wrist backs off along its approach axis (a guarded
-   move, at most ``backoff``). Pre-grasps are tried in turn: the planned one, the open hand,
-   then pre-shapes part-way to the closed grasp (``preshapes``); when none clears both the
-   object and the table the trial is ``unreachable``.
+   move, at most ``backoff``), then on until it touches without overlapping (at most
+   ``reach_tol`` more: a tolerated overlap would make the wrist press the fixtured object with
+   tens of N that push it out at the release). Pre-grasps are tried in turn: the planned one,
+   the open hand, then pre-shapes part-way to the closed grasp (``preshapes``); when none
+   clears both the object and the table the trial is ``unreachable``.
 2. *close*: the object is held by a fixture (a fixed constraint, as a part held in a known
-   pose); the joint targets move from ``q_start`` to the planned ``q`` plus ``squeeze`` rad (m
-   for prismatic fingers) along the closing direction, so the motors end up pressing at their
-   torque limits.
+   pose); the joint (Barrett: motor) targets move from ``q_start`` to the planned ``q`` plus
+   ``squeeze`` rad (m for prismatic fingers) along the closing direction, so the motors end up
+   pressing at their torque limits.
    The fixture is then released and the object settles into the grasp for ``settle_time``
    with the wrist still (only a displacement beyond ``settle_tol`` fails here); its pose in the
    wrist frame at the end is the **grasp reference**.
@@ -36,7 +39,8 @@ Phases (times in :class:`ExecutionParams`)
    timing (*replay*, free space). With ``TaskDisturbance.environment`` the task is *performed*
    instead: the tool starts at its first recorded pose in the task's environment
    (:mod:`~taskgrasp.sim.environments`: table, strip, socket thread), no lift, and the wrist
-   follows the TMS with a compliant force limit (``task_wrist_force``).
+   follows the TMS with a compliant force limit (``task_wrist_force``). A motion that turns
+   the tool beyond ``wrist_range_deg`` is performed as a ratchet (below).
 
 Turning tasks: the ratchet (``wrist_range_deg``, default 180 deg)
 ------------------------------------------------------------------
