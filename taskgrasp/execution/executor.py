@@ -443,9 +443,11 @@ class _BarrettDrive(_JointDrive):
                                          2.5 * self.coupling * m_span / duration)  # fmt: skip
 
     def open(self, q_open, duration) -> None:
+        """Open to ``q_open`` joint by joint (no gear: the clutch resets on opening)."""
         for f in self.fingers:
             self._release(f)
-        super().open(q_open, duration)
+        _JointDrive.ramp(self, self.ex._joint_positions(self.body), q_open, duration)
+        self.opening = True
 
     def step(self, s) -> None:
         pb, cid = _pb(), self.ex.cid
