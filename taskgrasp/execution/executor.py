@@ -8,8 +8,9 @@ Bodies
 ------
 - **Hand**: the URDF of :func:`~taskgrasp.models.hands.hand_urdf` (its link masses and
   inertias), loaded with a *free* base held by a fixed constraint whose child frame is moved
-  every step: a stiff, force-limited position-controlled wrist (the arm). Its joints are driven
-  by ``POSITION_CONTROL`` motors whose torque limits match the hand (:func:`joint_torque_limits`).
+  every step: a stiff, force-limited position-controlled wrist (the arm). The Barrett is driven
+  by its motor model (4 motors, coupling, clutch: below); other hands by one
+  ``POSITION_CONTROL`` motor per joint at the hand's limits (:func:`joint_torque_limits`).
 - **Object**: a dynamic body with its library mass and principal inertia (the object frame is
   the principal frame, COM at the origin), collision shape = a compound of its convex parts.
 - **Support**: ``"table"`` (lift trials) puts a table top under the object at its upright design
@@ -20,13 +21,15 @@ Phases (times in :class:`ExecutionParams`)
 1. *reach*: the object is placed at its nominal pose times a seeded error
    (:class:`Perturbation`); the wrist goes to the planned pose with the pre-grasp posture. If
    the hand then overlaps the object, the wrist backs off along its approach axis (a guarded
-   move, at most ``backoff``). Pre-grasps are tried in turn: the planned one, the open hand,
-   then pre-shapes part-way to the closed grasp (``preshapes``); when none clears both the
-   object and the table the trial is ``unreachable``.
+   move, at most ``backoff``), then on until it touches without overlapping (at most
+   ``reach_tol`` more: a tolerated overlap would make the wrist press the fixtured object with
+   tens of N that push it out at the release). Pre-grasps are tried in turn: the planned one,
+   the open hand, then pre-shapes part-way to the closed grasp (``preshapes``); when none
+   clears both the object and the table the trial is ``unreachable``.
 2. *close*: the object is held by a fixture (a fixed constraint, as a part held in a known
-   pose); the joint targets move from ``q_start`` to the planned ``q`` plus ``squeeze`` rad (m
-   for prismatic fingers) along the closing direction, so the motors end up pressing at their
-   torque limits.
+   pose); the joint (Barrett: motor) targets move from ``q_start`` to the planned ``q`` plus
+   ``squeeze`` rad (m for prismatic fingers) along the closing direction, so the motors end up
+   pressing at their torque limits.
    The fixture is then released and the object settles into the grasp for ``settle_time``
    with the wrist still (only a displacement beyond ``settle_tol`` fails here); its pose in the
    wrist frame at the end is the **grasp reference**.
@@ -36,7 +39,28 @@ Phases (times in :class:`ExecutionParams`)
    timing (*replay*, free space). With ``TaskDisturbance.environment`` the task is *performed*
    instead: the tool starts at its first recorded pose in the task's environment
    (:mod:`~taskgrasp.sim.environments`: table, strip, socket thread), no lift, and the wrist
-   follows the TMS with a compliant force limit (``task_wrist_force``).
+   follows the TMS with a compliant force limit (``task_wrist_force``). A motion that turns
+   the tool beyond ``wrist_range_deg`` is performed as a ratchet (below).
+
+Turning tasks: the ratchet (``wrist_range_deg``, default 180 deg)
+------------------------------------------------------------------
+A recorded motion that turns the tool beyond the wrist's range (bulb screwing: 4.6 turns) is
+cut into strokes (:func:`rotation_strokes`: the turning axis and angle from the recorded
+rotations). After each stroke the environment holds the tool (a fixture at its current pose,
+as the socket holds the bulb), the hand opens to its pre-grasp, the wrist turns back by the
+stroke's angle about the tool's turning axis (through its COM), the hand re-closes (the same
+grasp relative to the tool, turned back about its axis: valid for tools symmetric about that
+axis) and the fixture lets go while the tool settles; the slip is then re-referenced, the
+tool relocalised in the hand, and the motion and the wrench replay continue from the stroke's
+end. Each stroke replays its recorded time through a warp that starts and ends at rest
+(``stroke_ramp_time``). No slip is checked during a regrasp (phase ``regrasp``, not in the
+trace); a blocked wrist still fails. ``ExecutionResult.max_wrist_rotation`` (the wrist's
+unwrapped rotation from the task start) and ``regrasps`` report it.
+
+Hold check
+----------
+:meth:`Executor.holds` lifts and holds a grasp with no pose error and no task: a grasp that
+fails it does not hold under the motor model, to be reported apart from task failures.
 
 Success and failure
 -------------------
@@ -45,7 +69,8 @@ of the COM (m) and rotation angle (rad), traced from the lift start (time 0) to 
 trial fails at the first step where the slip exceeds ``pos_tol`` (default 2 cm) or
 ``angle_tol_deg`` (15 deg): ``drop`` if the object has no contact with the hand
 ``drop_window`` s later, else ``slip``.
-``collision``: the wrist lags its reference by more than ``block_tol`` (the arm is blocked by a
+``collision``: the wrist lags its reference by more than ``block_tol`` for ``block_time`` (the
+arm is blocked by a
 contact), or the hand presses an environment body with more than ``collision_force`` N during
 the task. ``unreachable``: see phase 1. Failures are labels, never scores.
 
@@ -61,14 +86,33 @@ comes only from the simulation.
 
 Joint torque limits (the hand's capability)
 -------------------------------------------
-Barrett BH8-280: fingertip force ``F_MAX = 20 N`` (dissertation) -> each joint's limit is
-``F_MAX x r``, with ``r`` the distance from the joint axis to its finger's tip frame at the
-zero posture (the DH skeleton with Phi3 = 42 deg; the longest lever of the open finger, so the
-tip can exert 20 N there and somewhat more when curled): 2.17 N m proximal, 1.02 N m distal,
-3.02 N m spread. Closing = joint targets moved to the planned ``q`` plus ``squeeze``, so a
-finger blocked by the object presses at that limit; each joint is its own motor (the
-TorqueSwitch is approximated: a stalled proximal joint does not stop the distal one).
-Other hands: the URDF ``effort`` of each joint (N m, or N for prismatic pads).
+:func:`joint_torque_limits`: each joint's limit is ``tip_force x r`` (``tip_force`` =
+``ExecutionParams.tip_force``, default the Barrett ``F_MAX = 20 N`` of the dissertation), with
+``r`` the distance from the joint axis to its finger's tip frame at the zero posture (the DH
+skeleton with Phi3 = 42 deg): 2.17 N m proximal, 1.02 N m distal, 3.02 N m spread at 20 N.
+Other hands: the URDF ``effort`` of each joint (N m, or N for prismatic pads), scaled by
+``tip_force / 20 N``; they are driven as independent position motors at those limits, their
+targets moved to the planned ``q`` plus ``squeeze`` so a finger blocked by the object presses
+at its limit.
+
+Barrett BH8-280 motor model (:class:`_BarrettDrive`, :func:`barrett_motor_limits`)
+------------------------------------------------------------------------------------
+Four motors as in MODELS.md: spread + one flexion motor per finger (motor-to-proximal 125:1,
+motor-to-distal 375:1). Per finger, referred to the joints:
+
+- ``finger = tip_force x r_d / 3`` (0.34 N m at 20 N): the flexion motor's limit on the
+  coupled coordinate ``m = theta_p`` while the TorqueSwitch is engaged; a gear constraint keeps
+  ``theta_d = theta_p / 3 + offset`` and the torque is shared as ``tau_p + tau_d / 3 = finger``;
+- breakaway when that motor stalls at ``breakaway_fraction`` of its limit for
+  ``breakaway_time`` (the proximal link stopped by contact or its limit, or the finger stalled);
+- then ``distal = 3 x finger = tip_force x r_d`` drives the distal joint alone (so the tip
+  presses ``tip_force``), and the proximal joint holds its angle: it keeps the breakaway torque
+  as a preload and back-drives only beyond ``clutch_hold = n_fingers x tip_force x r_p``;
+- the spread motor drives both spread joints to one target (``spread`` = both levers' sum);
+- the finger links' weight is compensated, so ``tip_force`` is the contact force budget.
+
+The planned ``q`` gives the motor target: ``m_to = max(q_p + squeeze, (q_d + squeeze -
+offset) x 3)``, the planner's clutch law ``theta_d = m / 3`` (:func:`barrett_clutch`).
 
 pybullet is imported only inside :mod:`taskgrasp.sim` and this package (ARCHITECTURE.md).
 
@@ -82,6 +126,7 @@ import hashlib
 import os
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -114,10 +159,15 @@ __all__ = [
     "Perturbation",
     "PerturbationDraw",
     "TaskDisturbance",
+    "BarrettMotorLimits",
+    "RotationStrokes",
+    "barrett_motor_limits",
     "closing_directions",
     "execute_grasp",
+    "is_barrett",
     "joint_torque_limits",
     "performed_task",
+    "rotation_strokes",
     "task_disturbance",
 ]
 
@@ -175,6 +225,482 @@ def closing_directions(hand) -> np.ndarray:
     return out
 
 
+# ---------------------------------------------------------------------------- Barrett motors
+def is_barrett(hand) -> bool:
+    """True for a hand with the Barrett BH8-280 transmission (4 motors, clutch coupling)."""
+    extra = hand.extra or {}
+    return tuple(hand.motor_names) == ("spread", "f1", "f2", "f3") and "coupling" in extra
+
+
+@dataclass(frozen=True)
+class BarrettMotorLimits:
+    """Torque limits of the Barrett BH8-280 motors, referred to the joints (N m).
+
+    Attributes
+    ----------
+    finger : float
+        Flexion motor limit referred to the proximal joint (the motor's torque times its
+        125:1 reduction): the generalized force on the coupled coordinate ``m = theta_p``
+        while the clutch is engaged, shared as ``tau_p + tau_d / 3 = finger`` (virtual work of
+        the 125:375 transmission).
+    distal : float
+        The distal joint's limit after breakaway, ``finger x 375 / 125``: the whole motor
+        drives the distal link alone.
+    clutch_hold : float
+        Holding torque of the proximal joint after breakaway (the non-back-drivable worm gear
+        and clutch); beyond it the proximal link back-drives. Also the proximal limit while
+        the hand opens.
+    spread : float
+        Spread motor limit on the coupled spread coordinate (both spreading fingers).
+    """
+
+    finger: float
+    distal: float
+    clutch_hold: float
+    spread: float
+
+
+def barrett_motor_limits(hand, tip_force: float | None = None) -> BarrettMotorLimits:
+    """The Barrett motor limits of a fingertip force budget ``tip_force`` (N, default 20 N).
+
+    With ``r_d`` the distal joint's lever to its tip frame and ``r_p`` the proximal joint's
+    (at the zero posture, :func:`joint_torque_limits`): ``distal = tip_force x r_d`` (after
+    breakaway a stalled distal link presses ``tip_force`` at its tip),
+    ``finger = distal x 125 / 375`` (the same motor torque through the 375:1 distal
+    reduction). While the clutch is engaged the motor stalls when ``tau_p + tau_d / 3 =
+    finger``; a tip force ``F`` loads both joints (``tau_p = F r_p``, ``tau_d = F r_d``), so
+    a coupled finger stalls at a small tip force (``F (r_p + r_d / 3) = finger``: 2.5 N of a
+    20 N budget) or at a proximal-link force ``finger / lever`` (about 10 N at 35 mm), breaks
+    away, and from then on its distal link presses ``tip_force`` at the tip while the
+    proximal joint holds the reaction. ``clutch_hold =
+    n_fingers x tip_force x r_p`` (the worm gear is not back-drivable by anything the hand
+    itself can squeeze: the reaction of all fingertips at the proximal joint's longest lever;
+    one finger's own push would be too little, a thumb opposes two fingers), ``spread`` = the
+    sum of the two spread joints' ``tip_force x lever``.
+    """
+    tau = joint_torque_limits(hand, tip_force)
+    c = float(hand.extra["coupling"])
+    distal = float(tau[hand.joint_index("f1_distal")])
+    spread = float(tau[hand.joint_index("f1_spread")] + tau[hand.joint_index("f2_spread")])
+    return BarrettMotorLimits(
+        finger=distal * c,
+        distal=distal,
+        clutch_hold=len(hand.fingertip_frames) * float(tau[hand.joint_index("f1_proximal")]),
+        spread=spread,
+    )
+
+
+# ---------------------------------------------------------------------------- hand drives
+class _JointDrive:
+    """Independent position motors, one per joint, at their torque limits (non-Barrett hands).
+
+    ``ramp(q_from, q_to, duration)`` starts a move; ``step(s)`` commands the fraction ``s``
+    (0..1, min-jerk) of it and is called once per physics step.
+    """
+
+    #: pybullet position gain (fraction of the position error corrected per step)
+    position_gain = 0.3
+
+    def __init__(self, ex, body):
+        self.ex, self.body = ex, body
+        self.hand = ex.hand
+        self.q_from = self.q_to = None
+        self.vel_max = np.array([float(j.velocity) for j in self.hand.movable_joints])
+
+    def ramp(self, q_from, q_to, duration) -> None:
+        self.q_from, self.q_to = np.asarray(q_from, float), np.asarray(q_to, float)
+        # fast enough to follow the ramp (min-jerk peak rate = 1.875 x mean)
+        span = np.abs(self.q_to - self.q_from)
+        self.vel_max = np.maximum([float(j.velocity) for j in self.hand.movable_joints],
+                                  2.5 * span / max(duration, 1e-9))  # fmt: skip
+        self.opening = False
+
+    def open(self, q_open, duration) -> None:
+        """Ramp from the current posture to ``q_open`` (independent joints)."""
+        self.ramp(self.ex._joint_positions(self.body), q_open, duration)
+        self.opening = True
+
+    def step(self, s) -> None:
+        q_cmd = self.q_from + s * (self.q_to - self.q_from)
+        for i in range(self.hand.n_joints):
+            self._position(i, q_cmd[i], self.ex.tau_max[i])
+
+    def _position(self, i, target, force) -> None:
+        pb = _pb()
+        pb.setJointMotorControl2(
+            self.body, int(self.ex._qi[i]), pb.POSITION_CONTROL, targetPosition=float(target),
+            force=float(force), positionGain=self.position_gain, velocityGain=1.0,
+            maxVelocity=float(self.vel_max[i]), physicsClientId=self.ex.cid,
+        )  # fmt: skip
+
+    def _free(self, i) -> None:
+        """No motor on joint ``i`` (it is driven through a gear constraint)."""
+        pb = _pb()
+        pb.setJointMotorControl2(self.body, int(self.ex._qi[i]), pb.VELOCITY_CONTROL,
+                                 targetVelocity=0.0, force=0.0,
+                                 physicsClientId=self.ex.cid)  # fmt: skip
+
+
+@dataclass
+class _Finger:
+    """The clutch state of one Barrett finger during a close."""
+
+    proximal: int  # joint indices into q
+    distal: int
+    offset: float = 0.0  # theta_d - theta_p / 3 at the start of the close (rad)
+    m_from: float = 0.0  # motor (proximal-equivalent) ramp, rad
+    m_to: float = 0.0
+    gear: int | None = None  # pybullet JOINT_GEAR constraint while the clutch is engaged
+    hold: float | None = None  # proximal angle held after breakaway
+    strain: int = 0  # consecutive steps at the breakaway torque
+
+
+#: A finger whose proximal joint turns slower than this (rad/s) while its motor presses at the
+#: breakaway torque is stopped (an impact that saturates the motor for a step is not a stop).
+_STALL_SPEED = 0.05
+#: After breakaway the proximal link may follow a receding contact this far (rad) under its
+#: preload, and is back-driven this far (rad) before the worm gear's holding torque acts.
+_PRELOAD_TRAVEL = 0.05
+_BACKDRIVE_TOL = 0.01
+
+
+class _BarrettDrive(_JointDrive):
+    """The Barrett BH8-280 transmission: 4 motors, the 125:375 coupling, TorqueSwitch clutch.
+
+    While a finger's clutch is engaged, a pybullet ``JOINT_GEAR`` constraint keeps
+    ``theta_d = theta_p / 3 + offset`` (the offset of the posture the close starts from) and
+    one position motor on the proximal joint, limited to :attr:`BarrettMotorLimits.finger`,
+    drives the coupled pair (the distal joint has no motor of its own). Breakaway: when that
+    motor has pressed at ``breakaway_fraction`` of its limit for ``breakaway_time`` with the
+    proximal joint still (:data:`_STALL_SPEED`: the proximal link stopped by a contact or
+    its joint limit, or the whole finger stalled), the gear is removed, the proximal joint
+    holds (:meth:`_hold_proximal`: it keeps its breakaway torque as a preload and back-drives
+    only beyond ``clutch_hold``) and the distal joint continues to ``m / 3 + offset`` (the
+    motor's ramp, the planner's clutch law) at ``distal = 3 x finger``. The spread motor:
+    both spread joints follow its one target, each with half of its limit ``spread`` (a gear
+    between them was measured to drift by 0.05 rad under grasp loads in pybullet, so each
+    joint gets its share of the motor instead). The fingers' own weight is compensated (an
+    external ``-m g`` at each finger link's COM every step, as a hand controller compensates
+    gravity), so the motor limits are the contact force budget at any ``tip_force``.
+    """
+
+    #: Measured on a fingertip stalled against a fixed sphere: at gain 0.3 the contact
+    #: chatters and the distal motor's mean torque is 71 % of its limit (std 29 %); at 0.05 it
+    #: presses at the limit (std 0), so the tip force is the budget.
+    position_gain = 0.05
+
+    def __init__(self, ex, body):
+        super().__init__(ex, body)
+        pb, cid, hand = _pb(), ex.cid, self.hand
+        self.lim = barrett_motor_limits(hand, ex.params.tip_force)
+        self.fingers = [
+            _Finger(hand.joint_index(f"f{k}_proximal"), hand.joint_index(f"f{k}_distal"))
+            for k in (1, 2, 3)
+        ]
+        self.spread = (hand.joint_index("f1_spread"), hand.joint_index("f2_spread"))
+        self.coupling = float(hand.extra["coupling"])
+        self.n_break = max(1, round(ex.params.breakaway_time / ex.params.dt))
+        self._weights = []  # (link index, weight force (3,)) of the finger links
+        for li in range(pb.getNumJoints(body, physicsClientId=cid)):
+            m = pb.getDynamicsInfo(body, li, physicsClientId=cid)[0]
+            if m > 0:
+                self._weights.append((li, [float(-m * g) for g in GRAVITY]))
+
+    def _gear(self, i_a, i_b, ratio, offset) -> int:
+        """A gear constraint ``theta_b = ratio theta_a + offset`` between joints a and b."""
+        pb, cid = _pb(), self.ex.cid
+        la, lb = int(self.ex._qi[i_a]), int(self.ex._qi[i_b])
+        c = pb.createConstraint(self.body, la, self.body, lb, pb.JOINT_GEAR, [0, 0, 1],
+                                [0, 0, 0], [0, 0, 0], physicsClientId=cid)  # fmt: skip
+        # bullet: theta_a + r theta_b = target  <=>  theta_b = theta_a / (-r) - target / r
+        r = -1.0 / ratio
+        pb.changeConstraint(c, gearRatio=r, relativePositionTarget=r * offset,
+                            maxForce=self.ex.params.gear_max_torque, erp=0.2,
+                            physicsClientId=cid)  # fmt: skip
+        return c
+
+    def _release(self, f: _Finger) -> None:
+        if f.gear is not None:
+            _pb().removeConstraint(f.gear, physicsClientId=self.ex.cid)
+            f.gear = None
+
+    def ramp(self, q_from, q_to, duration) -> None:
+        """A close from ``q_from`` towards the squeeze target ``q_to`` (joint space)."""
+        super().ramp(q_from, q_to, duration)
+        for f in self.fingers:
+            self._release(f)
+            p0, d0 = self.q_from[f.proximal], self.q_from[f.distal]
+            f.offset = float(d0 - self.coupling * p0)
+            f.m_from = float(p0)
+            f.m_to = float(max(self.q_to[f.proximal],
+                               (self.q_to[f.distal] - f.offset) / self.coupling))  # fmt: skip
+            f.hold, f.strain = None, 0
+            f.gear = self._gear(f.proximal, f.distal, self.coupling, f.offset)
+            self._free(f.distal)
+            m_span = abs(f.m_to - f.m_from)
+            self.vel_max[f.proximal] = max(self.vel_max[f.proximal], 2.5 * m_span / duration)
+            self.vel_max[f.distal] = max(self.vel_max[f.distal],
+                                         2.5 * self.coupling * m_span / duration)  # fmt: skip
+
+    def open(self, q_open, duration) -> None:
+        """Open to ``q_open`` joint by joint (no gear: the clutch resets on opening)."""
+        for f in self.fingers:
+            self._release(f)
+        _JointDrive.ramp(self, self.ex._joint_positions(self.body), q_open, duration)
+        self.opening = True
+
+    def step(self, s) -> None:
+        pb, cid = _pb(), self.ex.cid
+        for li, w in self._weights:
+            com = pb.getLinkState(self.body, li, physicsClientId=cid)[0]
+            pb.applyExternalForce(self.body, li, w, com, pb.WORLD_FRAME, physicsClientId=cid)
+        q_cmd = self.q_from + s * (self.q_to - self.q_from)
+        for i in self.spread:  # one target, each finger its half of the spread motor
+            self._position(i, q_cmd[i], 0.5 * self.lim.spread)
+        for f in self.fingers:
+            if self.opening:
+                self._position(f.proximal, q_cmd[f.proximal], self.lim.clutch_hold)
+                self._position(f.distal, q_cmd[f.distal], self.lim.distal)
+            else:
+                self._finger(f, f.m_from + s * (f.m_to - f.m_from))
+
+    def _finger(self, f: _Finger, m) -> None:
+        """Command one finger at motor position ``m`` and update its clutch."""
+        hand, pb, cid = self.hand, _pb(), self.ex.cid
+        q_p, v_p, _, tau = pb.getJointState(self.body, int(self.ex._qi[f.proximal]),
+                                            physicsClientId=cid)  # fmt: skip
+        if f.hold is None:
+            self._position(f.proximal, min(m, float(hand.upper[f.proximal])), self.lim.finger)
+            stalled = (abs(tau) >= self.ex.params.breakaway_fraction * self.lim.finger
+                       and abs(v_p) < _STALL_SPEED)  # fmt: skip
+            f.strain = f.strain + 1 if stalled else 0
+            if f.strain < self.n_break:
+                return
+            self._release(f)  # TorqueSwitch breakaway
+            f.hold = float(q_p)
+        self._hold_proximal(f, q_p)
+        d_target = np.clip(self.coupling * m + f.offset, hand.lower[f.distal],
+                           hand.upper[f.distal])  # fmt: skip
+        self._position(f.distal, d_target, self.lim.distal)
+
+    def _hold_proximal(self, f: _Finger, q_p) -> None:
+        """The clutch after breakaway: the proximal link keeps pressing closed with the
+        torque it broke away at (``breakaway_fraction x finger``, the preload of the stopped
+        gear train, at most ``_PRELOAD_TRAVEL`` beyond the breakaway angle); back-driven open
+        by more than ``_BACKDRIVE_TOL`` it resists with up to ``clutch_hold`` (worm gear)."""
+        if q_p < f.hold - _BACKDRIVE_TOL:
+            self._position(f.proximal, f.hold, self.lim.clutch_hold)
+        else:
+            preload = self.ex.params.breakaway_fraction * self.lim.finger
+            target = min(f.hold + _PRELOAD_TRAVEL, float(self.hand.upper[f.proximal]))
+            self._position(f.proximal, target, preload)
+
+    @property
+    def broken_away(self) -> tuple:
+        """Per finger, whether its clutch has broken away."""
+        return tuple(f.hold is not None for f in self.fingers)
+
+
+# ---------------------------------------------------------------------------- ratchet
+@dataclass(frozen=True)
+class RotationStrokes:
+    """A recorded motion's rotation about its turning axis, cut into wrist strokes.
+
+    Attributes
+    ----------
+    axis : (3,) unit turning axis in the tool frame (the direction of the net rotation)
+    phi : (N,) rad, the unwrapped turning angle about ``axis`` at each sample (``phi[0] = 0``)
+    ends : tuple of int
+        Sample indices at which a stroke ends and the hand regrasps (the last stroke ends with
+        the motion and is not listed).
+    angles : tuple of float
+        The tool's turning angle (rad) over each stroke that ends in ``ends``: the wrist
+        returns by it during the regrasp.
+    """
+
+    axis: np.ndarray
+    phi: np.ndarray
+    ends: tuple
+    angles: tuple
+
+
+def rotation_strokes(T_task_tool, wrist_range: float | None) -> RotationStrokes:
+    """Cut a recorded tool motion into strokes of at most ``wrist_range`` rad of turning.
+
+    The per-sample rotation vectors ``log(R_{i-1}^T R_i)`` (tool frame) give the turning axis
+    (their normalised sum) and the turning angle ``phi`` (their running sum projected on it).
+    A stroke ends at the last sample before ``|phi - phi_stroke_start|`` exceeds
+    ``wrist_range``; ``None`` (or a motion that never turns that far) gives one stroke.
+
+    Parameters
+    ----------
+    T_task_tool : (N, 4, 4) recorded tool poses
+    wrist_range : float or None
+        rad.
+    """
+    from scipy.spatial.transform import Rotation
+
+    T = np.asarray(T_task_tool, float)
+    R = T[:, :3, :3]
+    inc = Rotation.from_matrix(np.einsum("nji,njk->nik", R[:-1], R[1:])).as_rotvec()
+    net = inc.sum(axis=0) if len(inc) else np.zeros(3)
+    if np.linalg.norm(net) < 1e-9:
+        return RotationStrokes(np.array([0.0, 0.0, 1.0]), np.zeros(len(T)), (), ())
+    axis = net / np.linalg.norm(net)
+    phi = np.concatenate([[0.0], np.cumsum(inc @ axis)])
+    ends, angles, start = [], [], 0
+    if wrist_range is not None:
+        for i in range(1, len(phi)):
+            if abs(phi[i] - phi[start]) > wrist_range and i - 1 > start:
+                ends.append(i - 1)  # the last sample within the range
+                angles.append(float(phi[i - 1] - phi[start]))
+                start = i - 1
+    return RotationStrokes(axis, phi, tuple(ends), tuple(angles))
+
+
+#: Stages of a regrasp, in order (the phase name is ``regrasp``).
+_REGRASP_STAGES = ("open", "return", "close", "settle")
+
+
+@dataclass(frozen=True)
+class _TaskSchedule:
+    """Per physics step of the task phase: the recorded sample, the stage, its progress."""
+
+    sample: np.ndarray  # (n,) recorded sample index in use
+    stage: tuple  # (n,) "move" or a regrasp stage
+    u: np.ndarray  # (n,) progress in the stage, (j + 1) / n_stage
+    regrasp: np.ndarray  # (n,) index of the regrasp in progress (or done), -1 before any
+    first: np.ndarray  # (n,) bool, the first step of a regrasp stage
+    strokes: RotationStrokes | None
+
+
+def _task_schedule(disturbance: TaskDisturbance, p: ExecutionParams) -> _TaskSchedule:
+    """The task phase's steps: the recorded motion at ``dt``, with a regrasp inserted at every
+    stroke end (:func:`rotation_strokes` with ``wrist_range_deg``).
+
+    With regrasps, each stroke replays its recorded span of time through a time warp
+    (:func:`_stroke_times`) that starts and ends at rest (a robot stops to regrasp; resuming
+    the recorded motion at full speed from rest would jerk the tool in the hand), with the
+    recorded rate in between; the motion's path and the wrench at each point of it are kept.
+    """
+    t = disturbance.times
+    strokes = None
+    ends: tuple = ()
+    if disturbance.T_task_tool is not None:
+        rng = None if p.wrist_range_deg is None else np.deg2rad(p.wrist_range_deg)
+        strokes = rotation_strokes(disturbance.T_task_tool, rng)
+        ends = strokes.ends
+    n_stage = dict(zip(_REGRASP_STAGES, (
+        round(p.regrasp_open_time / p.dt), round(p.regrasp_return_time / p.dt),
+        round(p.close_time / p.dt), round(p.settle_time / p.dt),
+    ), strict=True))  # fmt: skip
+    bounds = [0.0, *(float(t[e]) for e in ends), disturbance.duration]
+    rows = []  # (sample, stage, u, regrasp, first)
+    for r, (t_a, t_b) in enumerate(zip(bounds[:-1], bounds[1:], strict=True)):
+        if ends:
+            tau = _stroke_times(t_a, t_b, p.stroke_ramp_time, p.dt)
+        else:
+            tau = (np.arange(max(1, round(t_b / p.dt))) + 1) * p.dt
+        idx = np.minimum(np.searchsorted(t, tau - 1e-12), len(t) - 1)
+        rows += [(int(i), "move", 1.0, r - 1, False) for i in idx]
+        if r < len(ends):
+            for name in _REGRASP_STAGES:
+                n_s = max(1, n_stage[name])
+                rows += [(int(ends[r]), name, (k + 1) / n_s, r, k == 0) for k in range(n_s)]
+    sample, stage, u, regrasp, first = zip(*rows, strict=True)
+    return _TaskSchedule(np.asarray(sample, int), stage, np.asarray(u),
+                         np.asarray(regrasp, int), np.asarray(first, bool),
+                         strokes)  # fmt: skip
+
+
+def _stroke_times(t_a, t_b, ramp, dt) -> np.ndarray:
+    """Recorded times (s) at the physics steps of a stroke replaying ``[t_a, t_b]``: the
+    replay rate rises from 0 to 1 over ``ramp`` s (min-jerk), stays at 1 and falls back to 0
+    over the last ``ramp`` s; the stroke lasts ``t_b - t_a + ramp`` s (a ramp covers half
+    its time). Shorter strokes use ``ramp = (t_b - t_a) / 2``."""
+    span = t_b - t_a
+    ramp = min(ramp, span / 2.0)
+    n = max(1, round((span + ramp) / dt))
+    sigma = (np.arange(n) + 0.5) * dt
+    rate = np.minimum(_mj(sigma / max(ramp, 1e-12)), _mj((n * dt - sigma) / max(ramp, 1e-12)))
+    tau = np.cumsum(rate)
+    return t_a + span * tau / tau[-1]
+
+
+class _WristTurn:
+    """The wrist's accumulated (unwrapped) rotation from its first pose: the norm of the sum
+    of its per-step rotation vectors (world frame), so turns beyond 180 deg count."""
+
+    def __init__(self):
+        self.R_prev = None
+        self.total = np.zeros(3)
+        self.max_angle = 0.0
+
+    def update(self, R) -> None:
+        from scipy.spatial.transform import Rotation
+
+        if self.R_prev is not None:
+            self.total += Rotation.from_matrix(R @ self.R_prev.T).as_rotvec()
+            self.max_angle = max(self.max_angle, float(np.linalg.norm(self.total)))
+        self.R_prev = np.array(R, float)
+
+
+def _rotate_about(T, centre, axis, angle) -> np.ndarray:
+    """``T`` (4, 4, world) turned by ``angle`` rad about the world line (centre, axis)."""
+    from scipy.spatial.transform import Rotation
+
+    R = Rotation.from_rotvec(np.asarray(axis, float) * angle).as_matrix()
+    out = T.copy()
+    out[:3, :3] = R @ T[:3, :3]
+    out[:3, 3] = centre + R @ (T[:3, 3] - centre)
+    return out
+
+
+class _Regrasp:
+    """One ratchet regrasp: the environment holds the tool (a fixture at its current pose, as
+    the socket holds the bulb), the hand opens to its pre-grasp, the wrist turns back by the
+    stroke's angle about the tool's turning axis, the hand re-closes (the same grasp relative
+    to the tool, turned back about its axis: valid for tools symmetric about that axis) and
+    the fixture releases while the tool settles into the grasp."""
+
+    def __init__(self, ex, obj_body, drive, q_open, q_squeeze):
+        self.ex, self.obj, self.drive = ex, obj_body, drive
+        self.q_open, self.q_squeeze = q_open, q_squeeze
+        self.fixture = None
+        self.T0 = None
+        self.centre = self.axis_w = None
+
+    def step(self, stage, u, first, T_cmd, angle, axis_tool):
+        """(wrist command (4, 4), drive fraction) of one step of ``stage`` (progress ``u``,
+        ``first`` step), turning back by ``angle`` rad about ``axis_tool`` (tool frame)."""
+        pb, cid, p = _pb(), self.ex.cid, self.ex.params
+        if stage == "open":
+            if first:
+                T_o = self.ex._obj_pose(self.obj)
+                pos, quat = _pq(T_o)
+                self.fixture = pb.createConstraint(
+                    self.obj, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], pos,
+                    childFrameOrientation=quat, physicsClientId=cid,
+                )  # fmt: skip
+                pb.changeConstraint(self.fixture, pos, quat, maxForce=1e4, physicsClientId=cid)
+                self.drive.open(self.q_open, p.regrasp_open_time)
+                self.T0 = T_cmd.copy()
+                self.centre, self.axis_w = T_o[:3, 3], T_o[:3, :3] @ axis_tool
+            return self.T0, _mj(u)
+        if stage == "return":
+            return _rotate_about(self.T0, self.centre, self.axis_w, -angle * _mj(u)), 1.0
+        T_back = _rotate_about(self.T0, self.centre, self.axis_w, -angle)
+        if stage == "close":
+            if first:
+                q_now = self.ex._joint_positions(self.drive.body)
+                self.drive.ramp(q_now, self.q_squeeze, p.close_time)
+            return T_back, _mj(u)
+        if first and self.fixture is not None:  # settle: the environment lets go
+            pb.removeConstraint(self.fixture, physicsClientId=cid)
+            self.fixture = None
+        return T_back, 1.0
+
+
 # ---------------------------------------------------------------------------- helpers
 def _R_quat(R) -> list:
     """Scalar-last quaternion of a rotation matrix (Shepperd's method)."""
@@ -217,6 +743,19 @@ def _angle(R) -> float:
 def _mj(u):
     u = np.clip(u, 0.0, 1.0)
     return u**3 * (10 - 15 * u + 6 * u**2)
+
+
+def _nominal_pose(obj, disturbance=None) -> np.ndarray:
+    """(4, 4) default nominal object pose: the disturbance's first recorded orientation (or
+    the upright design pose), lowest point 0.3 m above the world origin."""
+    T = np.eye(4)
+    if disturbance is not None and disturbance.T_task_tool is not None:
+        T[:3, :3] = disturbance.T_task_tool[0, :3, :3]
+    else:
+        T[:3, :3] = np.asarray(obj.T_design_object)[:3, :3]
+    v = np.asarray(obj.mesh.vertices) @ T[:3, :3].T
+    T[:3, 3] = [0.0, 0.0, 0.3 - v[:, 2].min()]
+    return T
 
 
 def _grasp_fields(grasp):
@@ -348,6 +887,7 @@ class Executor:
             if info[2] != pb.JOINT_FIXED:
                 joint_idx[info[1].decode()] = i
         self._qi = np.array([joint_idx[n] for n in self.hand.joint_names], int)
+        self._link_index = {name: i for i, name in link_names.items()}
         for link in link_names:
             pb.changeDynamics(
                 hand,
@@ -367,6 +907,67 @@ class Executor:
     def _wrist(self, hand_body) -> np.ndarray:
         pos, quat = _pb().getBasePositionAndOrientation(hand_body, physicsClientId=self.cid)
         return _T(pos, quat) @ _inv(self._T_base_inertial)
+
+    def _touch(self, hand_body, obj_body, T_ww, approach, backoff):
+        """Back the wrist off (at most ``reach_tol``, 0.25 mm steps) until the hand touches
+        the object without overlapping it: a tolerated overlap left by the reach would make
+        the wrist press the fixtured object with whatever the contact solver builds up (tens
+        of N), which pushes the object out of the grasp at the release."""
+        extra, step = 0.0, 2.5e-4
+        while self._min_gap(hand_body, obj_body) < 0.0 and extra < self.params.reach_tol:
+            extra += step
+            T_ww = T_ww.copy()
+            T_ww[:3, 3] -= step * approach
+            self._set_wrist_reset(hand_body, T_ww)
+        return T_ww, backoff + extra
+
+    def _apply_task_wrench(self, obj_body, w) -> None:
+        """Apply the replayed wrench ``w`` (6,) (tool frame, about the COM) to the object for
+        one step, and the environment's virtual force law (the socket thread) if any."""
+        pb, cid = _pb(), self.cid
+        pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
+        R_o = _quat_to_R(quat_o)
+        pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o), pb.WORLD_FRAME,
+                              physicsClientId=cid)  # fmt: skip
+        pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,
+                               physicsClientId=cid)  # fmt: skip
+        if self._environment is not None and self._environment.virtual is not None:
+            v_o, w_o = pb.getBaseVelocity(obj_body, physicsClientId=cid)
+            f_v, tau_v, _ = self._environment.virtual(
+                np.asarray(pos_o), R_o, np.asarray(v_o), np.asarray(w_o)
+            )
+            pb.applyExternalForce(obj_body, -1, list(f_v), list(pos_o), pb.WORLD_FRAME,
+                                  physicsClientId=cid)  # fmt: skip
+            pb.applyExternalTorque(obj_body, -1, list(tau_v), pb.WORLD_FRAME,
+                                   physicsClientId=cid)  # fmt: skip
+
+    def _link_pose(self, hand_body, link: str) -> np.ndarray:
+        """(4, 4) world pose of a hand link's URDF frame (its parent joint's frame)."""
+        i = self._link_index[link]
+        if i < 0:
+            return self._wrist(hand_body)
+        st = _pb().getLinkState(hand_body, i, computeForwardKinematics=True,
+                                physicsClientId=self.cid)  # fmt: skip
+        return _T(st[4], st[5])
+
+    def _joint_positions(self, hand_body) -> np.ndarray:
+        """(n_joints,) current joint positions of the simulated hand."""
+        rows = _pb().getJointStates(hand_body, [int(i) for i in self._qi], physicsClientId=self.cid)
+        return np.array([r[0] for r in rows])
+
+    def _drive(self, hand_body) -> _JointDrive:
+        """The hand's motor model for this trial's body (Barrett transmission or joints)."""
+        return (_BarrettDrive if is_barrett(self.hand) else _JointDrive)(self, hand_body)
+
+    def _squeeze_target(self, q_goal) -> np.ndarray:
+        """(n_joints,) the planned ``q`` plus ``squeeze`` along each joint's closing direction
+        (also a joint the planner pre-set at its contact, e.g. a thumb placed on the object),
+        so a finger blocked by the object presses at its motor limit."""
+        hand, p = self.hand, self.params
+        direction = closing_directions(hand)
+        prismatic = np.array([j.kind == "prismatic" for j in hand.movable_joints])
+        extra = np.where(prismatic, p.squeeze_prismatic, p.squeeze)
+        return np.clip(q_goal + direction * extra, hand.lower, hand.upper)
 
     def _min_gap(self, a, b, dist=0.01) -> float:
         rows = _pb().getClosestPoints(a, b, dist, physicsClientId=self.cid)
@@ -423,13 +1024,7 @@ class Executor:
         # nominal object pose in the world
         support_z = None
         if T_world_object is None:
-            T_world_object = np.eye(4)
-            if disturbance is not None and disturbance.T_task_tool is not None:
-                T_world_object[:3, :3] = disturbance.T_task_tool[0, :3, :3]
-            else:
-                T_world_object[:3, :3] = np.asarray(obj.T_design_object)[:3, :3]
-            v = np.asarray(obj.mesh.vertices) @ T_world_object[:3, :3].T
-            T_world_object[:3, 3] = [0.0, 0.0, 0.3 - v[:, 2].min()]
+            T_world_object = _nominal_pose(obj, disturbance)
         in_env = disturbance is not None and disturbance.environment is not None
         if in_env:  # the task frame is the world: the tool starts at its first recorded pose
             T_world_object = np.asarray(disturbance.T_task_tool[0], float)
@@ -489,6 +1084,7 @@ class Executor:
             if any(self._min_gap(hand_body, e) < -p.reach_tol for e in env):
                 why = "every pre-grasp (planned, open, pre-shaped) overlaps the table"
                 continue
+            T_ww, backoff = self._touch(hand_body, obj_body, T_ww, approach, backoff)
             q_start, why = q_pre, ""
             break
         if why:
@@ -509,33 +1105,19 @@ class Executor:
         pb.changeConstraint(fixture, opos, oquat, maxForce=1e4, physicsClientId=cid)
 
         # ---------------------------------------------------------- motor targets
-        # every closing joint squeezes, also one the planner pre-set at its contact (a
-        # thumb placed on the object): its direction is the hand's own closing direction
-        direction = closing_directions(hand)
-        prismatic = np.array([j.kind == "prismatic" for j in hand.movable_joints])
-        extra = np.where(prismatic, p.squeeze_prismatic, p.squeeze)
-        q_target = np.clip(q_goal + direction * extra, hand.lower, hand.upper)
-        # fast enough to follow the closing ramp (min-jerk peak rate = 1.875 x mean)
-        span = np.abs(q_target - q_start)
-        vel_max = np.maximum([float(j.velocity) for j in hand.movable_joints],
-                             2.5 * span / p.close_time)  # fmt: skip
-
-        def motors(q_cmd):
-            for i, qi in enumerate(self._qi):
-                pb.setJointMotorControl2(
-                    hand_body, int(qi), pb.POSITION_CONTROL, targetPosition=float(q_cmd[i]),
-                    force=float(self.tau_max[i]), positionGain=0.3, velocityGain=1.0,
-                    maxVelocity=vel_max[i], physicsClientId=cid,
-                )  # fmt: skip
+        drive = self._drive(hand_body)
+        drive.ramp(q_start, self._squeeze_target(q_goal), p.close_time)
+        ratchet = _Regrasp(self, obj_body, drive, q_start, self._squeeze_target(q_goal))
 
         # ---------------------------------------------------------- timeline
         n_close = max(1, round(p.close_time / p.dt))
         n_settle = round(p.settle_time / p.dt)
         n_lift = 0 if in_env else round(p.lift_time / p.dt)
         n_hold = 0 if in_env else round(p.hold_time / p.dt)
-        n_task = 0
+        n_task, sched = 0, None
         if disturbance is not None:
-            n_task = round(disturbance.duration / p.dt)
+            sched = _task_schedule(disturbance, p)
+            n_task = len(sched.sample)
         n_pre = n_close + n_settle
         n_total = n_pre + n_lift + n_hold + n_task
         rec_every = max(1, round(1.0 / (p.record_hz * p.dt)))
@@ -545,7 +1127,7 @@ class Executor:
         out_frames: list = []
         self._cam_target = None
 
-        times, phases, slip_p, slip_a, ncon = [], [], [], [], []
+        times, phases, slip_p, slip_a, ncon, f_n = [], [], [], [], [], []
         T_ref_rel = None  # object pose in the wrist frame after the squeeze
         T_lift_end = None
         T_tool0_wrist = None
@@ -554,14 +1136,15 @@ class Executor:
         message = ""
         end_step = n_total
         window = round(p.drop_window / p.dt)
-        dist_t = disturbance.times if disturbance is not None else None
         ang_tol = np.deg2rad(p.angle_tol_deg)
+        n_lag, n_block = 0, max(1, round(p.block_time / p.dt))
+        wrist_turn, n_regrasps = _WristTurn(), 0
 
         for k in range(n_total):
             # --- phase and references
+            s_drive = _mj((k + 1) / n_close)
             if k < n_close:
                 phase = "close"
-                motors(q_start + _mj((k + 1) / n_close) * (q_target - q_start))
                 T_cmd = T_ww
             elif k < n_pre:
                 phase = "settle"
@@ -571,12 +1154,16 @@ class Executor:
                 u = _mj((k - n_pre + 1) / max(n_lift, 1))
                 T_cmd = T_ww.copy()
                 T_cmd[2, 3] += p.lift_height * u
+            elif sched.stage[j := k - n_pre - n_lift - n_hold] != "move":
+                phase = "regrasp"
+                st = sched.strokes
+                T_cmd, s_drive = ratchet.step(sched.stage[j], sched.u[j], sched.first[j], T_cmd,
+                                              st.angles[sched.regrasp[j]], st.axis)  # fmt: skip
             else:
                 phase = "task"
                 if T_lift_end is None:
                     T_lift_end = T_cmd.copy()
-                t = (k - n_pre - n_lift - n_hold + 1) * p.dt
-                i = min(int(np.searchsorted(dist_t, t - 1e-12)), len(dist_t) - 1)
+                i = int(sched.sample[j])
                 if disturbance.T_task_tool is not None:
                     if T_tool0_wrist is None:  # relocalise the tool in the hand
                         T_o = self._obj_pose(obj_body)
@@ -584,22 +1171,7 @@ class Executor:
                         T_world_task = (np.eye(4) if in_env else
                                         T_o @ _inv(disturbance.T_task_tool[0]))  # fmt: skip
                     T_cmd = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
-                w = disturbance.wrench[i]
-                pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
-                R_o = _quat_to_R(quat_o)
-                pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o),
-                                      pb.WORLD_FRAME, physicsClientId=cid)  # fmt: skip
-                pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,
-                                       physicsClientId=cid)  # fmt: skip
-                if self._environment is not None and self._environment.virtual is not None:
-                    v_o, w_o = pb.getBaseVelocity(obj_body, physicsClientId=cid)
-                    f_v, tau_v, _ = self._environment.virtual(
-                        np.asarray(pos_o), R_o, np.asarray(v_o), np.asarray(w_o)
-                    )
-                    pb.applyExternalForce(obj_body, -1, list(f_v), list(pos_o), pb.WORLD_FRAME,
-                                          physicsClientId=cid)  # fmt: skip
-                    pb.applyExternalTorque(obj_body, -1, list(tau_v), pb.WORLD_FRAME,
-                                           physicsClientId=cid)  # fmt: skip
+                self._apply_task_wrench(obj_body, disturbance.wrench[i])
             if k == n_close:  # release the fixture: the object settles into the grasp
                 T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
                 pb.removeConstraint(fixture, physicsClientId=cid)
@@ -610,6 +1182,7 @@ class Executor:
                 f_w = p.task_wrist_force if in_env and phase == "task" else p.wrist_max_force
                 pb.changeConstraint(wrist_c, pos, quat, maxForce=f_w,
                                     physicsClientId=cid)  # fmt: skip
+            drive.step(s_drive)
             pb.stepSimulation(physicsClientId=cid)
             if k in frame_steps:
                 out_frames.append(((k - n_pre) * p.dt, phase, self._frame(obj_body, camera)))
@@ -617,13 +1190,25 @@ class Executor:
                 continue
             # --- monitor (while settling: against the pose at the release)
             T_w = self._wrist(hand_body)
+            if phase in ("task", "regrasp"):
+                wrist_turn.update(T_w[:3, :3])
+            if phase == "regrasp" and sched.stage[j] == "settle" and sched.u[j] >= 1.0:
+                # the regrasped tool: new slip reference, relocalised in the hand
+                T_o = self._obj_pose(obj_body)
+                T_ref_rel = _inv(T_w) @ T_o
+                T_tool0_wrist = _inv(T_o) @ T_w
+                if not in_env:
+                    T_world_task = T_o @ _inv(disturbance.T_task_tool[int(sched.sample[j])])
+                n_regrasps += 1
             rel = _inv(T_w) @ self._obj_pose(obj_body)
             dp = float(np.linalg.norm(rel[:3, 3] - T_ref_rel[:3, 3]))
             da = _angle(T_ref_rel[:3, :3].T @ rel[:3, :3])
             t_rel = (k - n_pre + 1) * p.dt
-            record = k >= n_pre and (k - n_pre) % rec_every == 0
+            record = k >= n_pre and (k - n_pre) % rec_every == 0 and phase != "regrasp"
             if failure is None:
-                blocked = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
+                lagging = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
+                n_lag = n_lag + 1 if lagging else 0
+                blocked = n_lag >= n_block
                 pressed = phase == "task" and any(
                     sum(c[9] for c in pb.getContactPoints(hand_body, e, physicsClientId=cid))
                     > p.collision_force
@@ -638,6 +1223,8 @@ class Executor:
                     )
                     end_step = k + 1
                     record = True
+                elif phase == "regrasp":  # the environment holds the tool, the hand opens
+                    pass
                 elif (dp > p.pos_tol or da > ang_tol) if k >= n_pre else dp > p.settle_tol:
                     phase_fail, fail_time = phase, t_rel
                     failure = "pending"
@@ -652,7 +1239,9 @@ class Executor:
                     record = True
             n_c = -1
             if record or k + 1 >= end_step:
-                n_c = len(pb.getContactPoints(hand_body, obj_body, physicsClientId=cid))
+                cps = pb.getContactPoints(hand_body, obj_body, physicsClientId=cid)
+                n_c = len(cps)
+                f_n.append(float(sum(c[9] for c in cps)))
                 times.append(t_rel)
                 phases.append(phase)
                 slip_p.append(dp)
@@ -676,12 +1265,32 @@ class Executor:
             slip_position=np.asarray(slip_p),
             slip_angle=np.asarray(slip_a),
             n_contacts=np.asarray(ncon, int),
+            normal_force=np.asarray(f_n),
+            max_wrist_rotation=wrist_turn.max_angle,
+            regrasps=n_regrasps,
             backoff=backoff,
             draw=draw,
             sim_seconds=sim_s,
             wall_seconds=time.perf_counter() - t_wall,
             frames=out_frames,
         )
+
+    def holds(
+        self, obj, grasp, *, support: str = "none", T_world_object=None, like=None
+    ) -> ExecutionResult:
+        """The hold check: close, release, lift and hold ``grasp`` with no pose error
+        (:meth:`Perturbation.none`) and no task.
+
+        A grasp whose result is not a success *does not hold under the motor model*: report
+        it apart from task failures (its task trials measure the hand, not the task).
+        ``like`` (a :class:`TaskDisturbance`): hold the object in the nominal pose that task's
+        replay starts from (its first recorded orientation), since gravity's direction in the
+        grasp decides; else ``T_world_object`` or the design pose, as :meth:`execute`.
+        """
+        if T_world_object is None and like is not None and like.environment is None:
+            T_world_object = _nominal_pose(obj, like)
+        return self.execute(obj, grasp, draw=Perturbation.none(), disturbance=None,
+                            support=support, T_world_object=T_world_object)  # fmt: skip
 
     def reach_failure(self, obj, grasp, **kwargs) -> str | None:
         """The reach failure message of ``grasp`` (None = reachable), see :meth:`execute`."""
