@@ -51,7 +51,7 @@ def test_rotation_strokes_cut_the_turning_at_the_wrist_range():
 
 
 def test_a_stroke_starts_and_ends_at_rest_with_the_recorded_rate_between():
-    from taskgrasp.execution.executor import _stroke_times
+    from taskgrasp.execution.ratchet import _stroke_times
 
     dt = 1 / 240
     tau = _stroke_times(1.0, 2.0, 0.2, dt)
