@@ -1,21 +1,35 @@
 """Trials of planned grasps executed in dynamics: the units of Tables 1 and 5 (SIMULATED).
 
-A *unit* is one planned grasp executed ``trials`` times, each trial with its own seeded
-:class:`~taskgrasp.execution.executor.Perturbation` draw: a lift-and-hold on a table (Table 5) or a
-recorded task replayed after the lift (Table 1). Units are independent, so they run in worker
-processes (each with its own pybullet clients).
+A *unit* is one planned grasp executed under one condition, ``trials`` times: a lift-and-hold
+on a table (Table 5), a recorded task replayed after the lift (Table 1), the same replay with
+the wrench set to zero (the zero-wrench control), or the *holds* check (one lift and hold with
+no perturbation and no task). Units are independent, so they run in worker processes (each
+with its own pybullet clients).
+
+**Paired seeds.** Trial ``i`` of every unit of one task (or object) draws its perturbation
+from a generator seeded by ``unit_seed(seed, task) + [i]`` and replays demonstration
+``i mod n_demonstrations``: seed ``i`` gives every grasp and every condition of the task the
+same object pose error and the same recorded task, so outcomes pair up by seed.
 
 Grasps come from :func:`taskgrasp.planning.plan` (the thumb-constrained planner). The
 task-based and epsilon-based grasps of a task come from **one** search ranked two ways (task
 wrench coverage ``Q`` vs epsilon), as in dissertation 4.4: "the grasps were searched and
-evaluated by the epsilon quality measure and our proposed quality measure".
+evaluated by the epsilon quality measure and our proposed quality measure". Each arm keeps its
+top ``n`` distinct candidates (:func:`arm_grasps`); a candidate in both arms' lists is the
+*same grasp*, an outcome of its own.
+
+**Slip tolerance.** Each trial records its largest slip (``max_slip_mm``, ``max_slip_deg``,
+from the slip trace sampled at ``record_hz``). Executed with a loose *recording* tolerance,
+the outcome at any tighter tolerance is ``success and max_slip <= tolerance``
+(:func:`rethreshold`): the trace up to the first excess is the same in both runs, so no
+re-simulation is needed.
 """
 
 from __future__ import annotations
 
 import time
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -26,19 +40,31 @@ from taskgrasp.planning.evaluate import table_support
 from taskgrasp.planning.plan import PlannedGrasp
 from taskgrasp.planning.select import rank as rank_grasps
 
-from .executor import ExecutionParams, Executor, Perturbation
+from .executor import ExecutionParams, Executor, Perturbation, TaskDisturbance
 
 __all__ = [
+    "ARMS",
+    "N_FINGERS",
     "TABLE1",
     "TABLE5",
     "TABLE5_TYPES",
     "Unit",
     "UnitResult",
+    "arm_grasps",
+    "budget_tip_force",
+    "distinct_grasps",
+    "judged",
+    "lift_job",
+    "pair_grasps",
     "pick_reachable",
+    "plan_job",
     "plan_task_grasps",
+    "rethreshold",
+    "run_jobs",
     "run_unit",
     "run_units",
     "unit_seed",
+    "zero_wrench",
 ]
 
 #: Dissertation Table 1: success rate (task-based, epsilon-based) on the real robot, 10 trials.
@@ -60,19 +86,54 @@ TABLE5_TYPES = {
     "square_bowl": "precision", "cup": "power", "power_drill": "power", "torus": "precision",
     "onion": "precision", "spoon": "lateral_pinch",
 }  # fmt: skip
+#: The two arms of Table 1 and the ranking behind each.
+ARMS = {"task-based": "coverage", "epsilon-based": "epsilon"}
+#: Fingers of each hand sharing a force budget ``k`` (Barrett: three fingertips).
+N_FINGERS = {"barrett": 3, "shadow": 5, "parallel_jaw": 2}
 
 
 def unit_seed(seed: int, *names) -> list[int]:
-    """A seed sequence of ``seed`` and the crc32 of each name (independent per unit)."""
+    """A seed sequence of ``seed`` and the crc32 of each name (independent per task/object)."""
     return [int(seed)] + [zlib.crc32(str(n).encode()) for n in names]
 
 
+def budget_tip_force(k: float, hand: str = "barrett", k_scale: float = 1.0) -> float:
+    """Force budget per fingertip, N: ``k_scale * k / n_fingers`` (the hand's total force
+    ``k_scale * k``, the scale at which coverage ``Q(G, k)`` was computed)."""
+    if not (np.isfinite(k) and k > 0 and np.isfinite(k_scale) and k_scale > 0):
+        raise ValueError(f"budget: k and k_scale must be positive; found k={k!r}, {k_scale!r}")
+    if hand not in N_FINGERS:
+        raise ValueError(f"budget: hand {hand!r} has no finger count; known: {list(N_FINGERS)}")
+    return float(k_scale) * float(k) / N_FINGERS[hand]
+
+
+def zero_wrench(dist: TaskDisturbance) -> TaskDisturbance:
+    """The zero-wrench control of ``dist``: the same times and wrist motion (``T_task_tool``),
+    the replayed wrench set to zero (gravity and inertia still come from the simulation)."""
+    return replace(dist, name=f"{dist.name}/zero-wrench", wrench=np.zeros_like(dist.wrench))
+
+
+def rethreshold(success, max_slip_mm, max_slip_deg, pos_mm: float, angle_deg: float):
+    """(n,) bool: the outcomes at a slip tolerance of ``pos_mm`` / ``angle_deg`` no looser
+    than the one the trials were executed with (module docstring). NaN slips (no trace: an
+    unreachable trial) keep their outcome."""
+    s = np.asarray(success, bool)
+    p = np.nan_to_num(np.asarray(max_slip_mm, float), nan=0.0)
+    a = np.nan_to_num(np.asarray(max_slip_deg, float), nan=0.0)
+    return s & (p <= pos_mm) & (a <= angle_deg)
+
+
+# ---------------------------------------------------------------------------- units
 @dataclass
 class Unit:
     """One planned grasp and how to execute it.
 
-    ``disturbances``: ``None`` for lift trials, else one
-    :class:`~taskgrasp.execution.executor.TaskDisturbance` per trial (cycled).
+    ``perturbation``: keywords of :class:`~taskgrasp.execution.executor.Perturbation`, or
+    ``None`` for no error (:meth:`Perturbation.none`, the holds check). ``disturbances``:
+    ``None`` for lift trials, else one
+    :class:`~taskgrasp.execution.executor.TaskDisturbance` per trial (trial ``i`` replays
+    ``disturbances[i % len]``). ``params``: keywords of ExecutionParams (a dict, so new fields
+    pass through).
     """
 
     name: str
@@ -82,12 +143,22 @@ class Unit:
     trials: int
     seed: list
     support: str = "table"
-    perturbation: dict = field(default_factory=dict)
+    perturbation: dict | None = field(default_factory=dict)
     params: dict = field(default_factory=dict)
     disturbances: list | None = None
     meta: dict = field(default_factory=dict)
     render: tuple | None = None
     frames: int = 0
+
+    def draw(self, i: int):
+        """The perturbation of trial ``i`` (the same for every unit with this ``seed``)."""
+        if self.perturbation is None:
+            return Perturbation.none()
+        return Perturbation(**self.perturbation).sample(np.random.default_rng(self.seed + [i]))
+
+    def disturbance(self, i: int):
+        """The task replayed in trial ``i`` (None: lift and hold only)."""
+        return self.disturbances[i % len(self.disturbances)] if self.disturbances else None
 
 
 @dataclass
@@ -103,22 +174,18 @@ class UnitResult:
 
 
 def run_unit(unit: Unit) -> UnitResult:
-    """Execute ``unit.trials`` trials of ``unit.grasp`` (trial ``i`` draws from a generator
-    seeded by ``unit.seed + [i]``). Frames (``unit.frames``) are kept of the first successful
+    """Execute ``unit.trials`` trials of ``unit.grasp`` (trial ``i``: :meth:`Unit.draw` and
+    :meth:`Unit.disturbance`). Frames (``unit.frames``) are kept of the first successful
     trial, else of trial 0 (``frames_trial``)."""
 
     t0 = time.perf_counter()
     hand = HANDS[unit.hand]()
     obj = get_object(unit.object)
-    pert = Perturbation(**unit.perturbation)
     rows, traces, frames = [], [], []
     frames_ok, frames_trial = False, -1
     with Executor(hand, ExecutionParams(**unit.params), render=unit.render) as ex:
         for i in range(unit.trials):
-            draw = pert.sample(np.random.default_rng(unit.seed + [i]))
-            dist = None
-            if unit.disturbances:
-                dist = unit.disturbances[i % len(unit.disturbances)]
+            draw, dist = unit.draw(i), unit.disturbance(i)
             # frames of every trial until one succeeds (the strip shows a whole execution)
             want = unit.frames if not (frames and frames_ok) else 0
             res = ex.execute(obj, unit.grasp, draw=draw, disturbance=dist, support=unit.support,
@@ -146,11 +213,18 @@ def run_units(units: list, n_jobs: int = 1, progress: bool = False) -> list:
 
             it = tqdm(units, desc="execution units", disable=None)
         return [run_unit(u) for u in it]
+    return run_jobs(run_unit, units, n_jobs)
+
+
+def run_jobs(fn, jobs: list, n_jobs: int = 1) -> list:
+    """``fn(job)`` for each job, in ``n_jobs`` spawned processes (results in job order)."""
+    if n_jobs <= 1 or len(jobs) <= 1:
+        return [fn(j) for j in jobs]
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    with ProcessPoolExecutor(min(n_jobs, len(units)), mp_context=mp.get_context("spawn")) as pool:
-        return list(pool.map(run_unit, units))
+    with ProcessPoolExecutor(min(n_jobs, len(jobs)), mp_context=mp.get_context("spawn")) as pool:
+        return list(pool.map(fn, jobs))
 
 
 def pick_reachable(hand, obj, grasps, support: str = "table"):
@@ -165,23 +239,46 @@ def pick_reachable(hand, obj, grasps, support: str = "table"):
     return None, None
 
 
+# ---------------------------------------------------------------------------- task grasps
+def _same_candidate(a, b) -> bool:
+    return bool(
+        np.allclose(a.T_object_wrist, b.T_object_wrist, atol=1e-9)
+        and np.allclose(a.q, b.q, atol=1e-9)
+    )
+
+
+def distinct_grasps(grasps: list, n: int | None = None) -> list:
+    """The first ``n`` of ``grasps`` (best first) with duplicates removed: the same
+    evaluation index, or an identical candidate (wrist pose and joints) evaluated twice."""
+    out = []
+    for g in grasps:
+        if any(g.evaluation == h.evaluation or _same_candidate(g, h) for h in out):
+            continue
+        out.append(g)
+        if n is not None and len(out) >= n:
+            break
+    return out
+
+
 def plan_task_grasps(object_name: str, task: str, *, hand: str = "barrett", grasp_type=None,
                      planner: str = "thumb_refine", max_labels: int | None = None,
-                     top_n: int = 5, seed: int = 0, store=None) -> dict:  # fmt: skip
+                     top_n: int = 5, seed: int = 0, mu: float = 0.9, m: int = 8,
+                     store=None) -> dict:  # fmt: skip
     """The task-based (max coverage) and epsilon-based (max epsilon) grasps of one search.
 
-    Returns ``{"coverage": [PlannedGrasp-like, ...], "epsilon": [...], "evaluations": n,
-    "seconds": s}``, best first.
+    Returns ``{"coverage": [PlannedGrasp, ...], "epsilon": [...], "k0": N, "evaluations": n,
+    "seconds": s}``, each list best first, distinct (:func:`distinct_grasps`), at most
+    ``top_n`` long; ``k0`` is the task's ``min(max ||f||, f_max)`` (eq. 4.10) at which the
+    coverage was computed.
     """
 
     t0 = time.perf_counter()
     res = plan(object_name, hand, task=task, grasp_type=grasp_type, planner=planner,
-               rank="coverage", top_n=top_n, seed=seed, max_labels=max_labels,
-               store=store)  # fmt: skip
+               rank="coverage", top_n=4 * top_n, seed=seed, max_labels=max_labels,
+               store=store, mu=mu, m=m)  # fmt: skip
     good = [e for e in res.evaluations if e.scored and e.force_closure]
-    out = {"coverage": list(res.grasps), "evaluations": res.n_evaluations}
-    order = rank_grasps(good, "epsilon")[:top_n]
-    out["epsilon"] = [
+    order = rank_grasps(good, "epsilon")[: 4 * top_n] if good else []
+    by_eps = [
         PlannedGrasp(
             hand=res.grasps[0].hand if res.grasps else hand,
             object=object_name,
@@ -203,24 +300,64 @@ def plan_task_grasps(object_name: str, task: str, *, hand: str = "barrett", gras
         )  # fmt: skip
         for r, i in enumerate(order)
     ]
-    out["seconds"] = time.perf_counter() - t0
+    return {
+        "coverage": distinct_grasps(res.grasps, top_n),
+        "epsilon": distinct_grasps(by_eps, top_n),
+        "k0": float(res.task_wrenches.k0) if res.task_wrenches is not None else float("nan"),
+        "evaluations": res.n_evaluations,
+        "seconds": time.perf_counter() - t0,
+    }
+
+
+def arm_grasps(planned: dict, n: int) -> list[dict]:
+    """The distinct grasps of both arms' top ``n`` (:func:`plan_task_grasps` output).
+
+    Returns one dict per distinct grasp: ``grasp``, ``evaluation``, ``rank_task`` (rank in
+    the task-based list, -1 if absent), ``rank_epsilon`` and ``shared`` (in both lists: the
+    *same grasp*), ordered task-based first.
+    """
+    out: list[dict] = []
+    for by, key in (("coverage", "rank_task"), ("epsilon", "rank_epsilon")):
+        for r, g in enumerate(planned[by][:n]):
+            hit = next((e for e in out if e["evaluation"] == g.evaluation
+                        or _same_candidate(e["grasp"], g)), None)  # fmt: skip
+            if hit is None:
+                hit = {"grasp": g, "evaluation": int(g.evaluation), "rank_task": -1,
+                       "rank_epsilon": -1}  # fmt: skip
+                out.append(hit)
+            hit[key] = r
+    for e in out:
+        e["shared"] = e["rank_task"] >= 0 and e["rank_epsilon"] >= 0
     return out
 
 
-# ---------------------------------------------------------------------------- jobs
+def plan_job(args: dict) -> dict:
+    """Worker: :func:`plan_task_grasps` of ``args["tool"]`` / ``args["task"]`` (keywords
+    ``hand``, ``grasp_type``, ``seed``, ``mu``, ``m`` and ``planning``), with ``args``'s
+    ``task`` and ``plan`` echoed."""
+    planned = plan_task_grasps(args["tool"], args["task"], hand=args["hand"],
+                               grasp_type=args["grasp_type"], seed=args["seed"], mu=args["mu"],
+                               m=args.get("m", 8), **args["planning"])  # fmt: skip
+    return {"task": args["task"], "plan": args["plan"], "mu": args["mu"], **planned}
+
+
+# ---------------------------------------------------------------------------- lift jobs
 def _grasp_row(g) -> dict:
     return {
         "epsilon": float(g.epsilon), "coverage": float(g.coverage),
         "palm_contact": bool(g.palm_contact), "contacts": len(g.contacts),
+        "evaluation": int(g.evaluation),
     }  # fmt: skip
 
 
 def lift_job(args: dict) -> dict:
-    """Plan one object (no task, rank epsilon) and lift the first reachable grasp.
+    """Plan one object (no task, rank epsilon), check that the first reachable grasp holds,
+    lift it ``trials`` times.
 
-    ``args``: ``object``, ``grasp_type``, ``hand``, ``planning`` (plan keywords), ``trials``,
-    ``seed``, ``perturbation``, ``params``, ``render``, ``frames``. Returns ``{"plan": row,
-    "result": UnitResult or None}``.
+    ``args``: ``object``, ``grasp_type``, ``hand``, ``planning`` (plan keywords, ``mu``
+    among them), ``trials``, ``seed``, ``perturbation``, ``params``, ``render``, ``frames``.
+    Returns ``{"plan": row, "holds": UnitResult or None, "result": UnitResult or None}``:
+    ``result`` None when no grasp was planned or none is reachable from above the table.
     """
 
     name, gtype = args["object"], args["grasp_type"]
@@ -234,57 +371,51 @@ def lift_job(args: dict) -> dict:
     idx, g = pick_reachable(HANDS[args["hand"]](), get_object(name), res.grasps, "table")
     row["chosen_rank"] = -1 if idx is None else idx
     if g is None:
+        row["outcome"] = "no grasp" if not res.grasps else "unreachable"
         row["note"] = (
             "the planner returned no force-closure grasp"
             if not res.grasps
             else "no planned grasp reachable from above the table"
         )
-        return {"plan": row, "result": None}
+        return {"plan": row, "holds": None, "result": None}
     row.update(_grasp_row(g))
-    unit = Unit(name, args["hand"], name, g, args["trials"], unit_seed(args["seed"], name),
-                "table", args["perturbation"], args["params"],
-                meta={"object": name, "grasp_type": gtype},
+    seed = unit_seed(args["seed"], name)
+    meta = {"object": name, "grasp_type": gtype}
+    holds = run_unit(Unit(f"{name}/holds", args["hand"], name, g, 1, seed, "table", None,
+                          args["params"], meta={**meta, "condition": "holds"}))  # fmt: skip
+    row["holds"] = bool(holds.rows[0]["success"])
+    row["outcome"] = "executed" if row["holds"] else "does not hold"
+    unit = Unit(name, args["hand"], name, g, args["trials"], seed, "table",
+                args["perturbation"], args["params"], meta={**meta, "condition": "lift"},
                 render=args.get("render"), frames=args.get("frames", 0))  # fmt: skip
-    return {"plan": row, "result": run_unit(unit)}
+    return {"plan": row, "holds": holds, "result": run_unit(unit)}
 
 
-def task_job(args: dict) -> dict:
-    """Plan one task's tool once, rank by coverage and by epsilon, execute both grasps.
+def pair_grasps(entries: list[dict], holds: dict | None = None) -> list[tuple]:
+    """Rank-matched pairs ``(task-based, epsilon-based)`` of :func:`arm_grasps` entries.
 
-    ``args``: ``task``, ``tool``, ``grasp_type``, ``hand``, ``planning``, ``trials``, ``seed``,
-    ``perturbation``, ``params``, ``disturbances`` (list of TaskDisturbance), ``render``,
-    ``frames``. Returns ``{"plans": [rows], "results": [UnitResult, ...]}``.
+    Each arm's grasps that are not the same grasp (``shared``) and hold (``holds[evaluation]``,
+    default all), in rank order; pair ``j`` = the ``j``-th of each arm (the longer arm's
+    extra grasps stay unpaired).
     """
-    task, tool = args["task"], args["tool"]
-    planned = plan_task_grasps(tool, task, hand=args["hand"], grasp_type=args["grasp_type"],
-                               seed=args["seed"], **args["planning"])  # fmt: skip
-    plans, results = [], []
-    for by, label in (("coverage", "task-based"), ("epsilon", "epsilon-based")):
-        grasps = planned[by]
-        row = {"task": task, "tool": tool, "planning": label, "ranked_by": by,
-               "evaluations": planned["evaluations"], "plan_s": planned["seconds"]}  # fmt: skip
-        if not grasps:
-            row["note"] = "the search found no force-closure grasp"
-            plans.append(row)
-            continue
-        g = grasps[0]
-        row.update(_grasp_row(g))
-        plans.append(row)
-        unit = Unit(f"{task}/{label}", args["hand"], tool, g, args["trials"],
-                    unit_seed(args["seed"], task), "none", args["perturbation"], args["params"],
-                    disturbances=args["disturbances"],
-                    meta={"task": task, "planning": label},
-                    render=args.get("render"), frames=args.get("frames", 0))  # fmt: skip
-        results.append(run_unit(unit))
-    return {"plans": plans, "results": results}
+    ok = holds or {}
+
+    def arm(key):
+        es = [
+            e for e in entries if e[key] >= 0 and not e["shared"] and ok.get(e["evaluation"], True)
+        ]
+        return sorted(es, key=lambda e: e[key])
+
+    return list(zip(arm("rank_task"), arm("rank_epsilon"), strict=False))
 
 
-def run_jobs(fn, jobs: list, n_jobs: int = 1) -> list:
-    """``fn(job)`` for each job, in ``n_jobs`` spawned processes (results in job order)."""
-    if n_jobs <= 1 or len(jobs) <= 1:
-        return [fn(j) for j in jobs]
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    with ProcessPoolExecutor(min(n_jobs, len(jobs)), mp_context=mp.get_context("spawn")) as pool:
-        return list(pool.map(fn, jobs))
+def judged(trials, pos_mm: float, angle_deg: float):
+    """``trials`` (a DataFrame with ``success_recorded``, ``failure_recorded``,
+    ``max_slip_mm``, ``max_slip_deg``) with ``success`` and ``failure`` judged at the slip
+    tolerance ``pos_mm`` / ``angle_deg`` (:func:`rethreshold`): a trial that passed the
+    recording tolerance but not this one fails as ``slip``."""
+    ok = rethreshold(trials.success_recorded, trials.max_slip_mm, trials.max_slip_deg, pos_mm,
+                     angle_deg)  # fmt: skip
+    rec = trials.failure_recorded.fillna("")
+    fail = np.where(ok, "", np.where(rec != "", rec, "slip"))
+    return trials.assign(success=ok, failure=fail)
