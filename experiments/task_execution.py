@@ -30,7 +30,12 @@ SIMULATED; the dissertation's numbers are from its real robot. Design (issue #13
   does not cover the task at ``k`` can actually be pushed out by the task wrench (with the
   Barrett's own 20 N per finger every grasp covers every task many times over).
   ``budget.k_scale`` scales it for a sensitivity run; ``budget.k_scale=null`` uses the hand's
-  own limit. The same ``mu`` is the planner's friction (``plan(mu=)``) and the executor's
+  own limit. Note: the trial lifts the tool before the task, and for a task whose tool
+  rests on a support (the mouse on its table) the TWC, and so ``k0``, does not contain the
+  tool's weight (the table carries it): the mouse's ``k0`` = 0.72 N is below its weight
+  0.98 N (twc@1.1.0; column ``weight_N``), so at ``k_scale = 1`` no frictional grasp can
+  lift it; the ``sensitivity.k_scale`` runs show the comparison at larger budgets. The same
+  ``mu`` is the planner's friction (``plan(mu=)``) and the executor's
   (``ExecutionParams.friction``); default 0.9, the dissertation's.
 - **Statistics** (:mod:`taskgrasp.execution.stats`): Wilson 95 % CIs per rate, the exact
   McNemar test on the discordant pairs, a paired bootstrap CI (stratified by grasp pair) of
@@ -85,6 +90,7 @@ from taskgrasp.execution.stats import (
     paired_bootstrap_diff,
     rate_ci,
 )
+from taskgrasp.models.objects import get_object
 
 PLANNINGS = tuple(ARMS)
 SAME = "same grasp"
@@ -312,7 +318,8 @@ def _table1(trials, plans, holds, rng, n_boot) -> pd.DataFrame:
                 "unreachable": int((tw.failure == "unreachable").sum()),
                 "dissertation_real": TABLE1[task][k] if task in TABLE1 and k is not None
                 else np.nan,
-                "k0_N": p["k0"], "tip_force_N": p["tip_force"], "failures": _failures(tw),
+                "k0_N": p["k0"], "weight_N": p.get("weight_N", np.nan),
+                "tip_force_N": p["tip_force"], "failures": _failures(tw),
                 "source": "SIMULATED",
             })  # fmt: skip
     for arm in (*PLANNINGS, SAME):
@@ -329,10 +336,16 @@ def _table1(trials, plans, holds, rng, n_boot) -> pd.DataFrame:
             **_rate(tw), **_rate(t0, "zero_wrench_"), **_wrench_effect(tw, t0, rng, n_boot),
             "unreachable": int((tw.failure == "unreachable").sum()),
             "dissertation_real": np.mean(known) if known else np.nan,
-            "k0_N": np.nan, "tip_force_N": np.nan, "failures": _failures(tw),
+            "k0_N": np.nan, "weight_N": np.nan, "tip_force_N": np.nan,
+            "failures": _failures(tw),
             "source": "SIMULATED",
         })  # fmt: skip
     return pd.DataFrame(rows)
+
+
+def _best_same(p: dict) -> bool:
+    """Both rankings chose the same best grasp (one candidate is rank 0 of both arms)."""
+    return any(e["rank_task"] == 0 and e["rank_epsilon"] == 0 for e in p["entries"])
 
 
 def _verdict(c: dict, best_same: bool, n_pairs: int) -> str:
@@ -353,8 +366,7 @@ def _comparison(trials, plans, holds, rng, n_boot) -> pd.DataFrame:
         task = p["task"]
         t = main[main.task == task]
         pairs = pair_grasps(p["entries"], _holding(p, holds))
-        best_same = bool(p["coverage"] and p["epsilon"]
-                         and p["coverage"][0].evaluation == p["epsilon"][0].evaluation)  # fmt: skip
+        best_same = _best_same(p)
         w = _pairs_outcomes(t, pairs, "wrench", task)
         z = _pairs_outcomes(t, pairs, "zero_wrench", task)
         q = _quads(t, pairs, task)
@@ -429,11 +441,7 @@ def _sens_runs(trials, plans, holds, cfg, rng, n_boot) -> pd.DataFrame:
             zero = {"zero_wrench_task_based": z[0].mean() if z is not None and len(z[0])
                     else np.nan, "zero_wrench_epsilon_based": z[1].mean()
                     if z is not None and len(z[1]) else np.nan}  # fmt: skip
-            best_same = bool(
-                p["coverage"]
-                and p["epsilon"]
-                and p["coverage"][0].evaluation == p["epsilon"][0].evaluation
-            )
+            best_same = _best_same(p)
             rows.append({"task": p["task"], "plan": p["plan"], "mu": p["mu"],
                          "k_scale": p["k_scale"], "pose_scale": s,
                          "position_mm": 1e3 * float(cfg.perturbation.position) * s,
@@ -534,6 +542,8 @@ def main(cfg: DictConfig) -> None:
         t_plan = time.perf_counter()
         plans = _variants(cfg, run_jobs(plan_job, jobs, int(cfg.n_jobs)))
         plan_wall = time.perf_counter() - t_plan
+        for p in plans:  # the weight the lift before the task asks of the budget
+            p["weight_N"] = float(get_object(tools[p["task"]]).mass * 9.81)
         t_exec = time.perf_counter()
         hres = run_units(_holds_units(cfg, plans, tools, params), int(cfg.n_jobs))
         holds_rows = {(r.rows[0]["task"], r.rows[0]["plan"], r.rows[0]["grasp"]): r.rows[0]
