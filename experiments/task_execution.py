@@ -23,18 +23,20 @@ SIMULATED; the dissertation's numbers are from its real robot. Design (issue #13
 - **Holds check.** Before its trials every grasp is closed, lifted and held once with no
   perturbation and no task; a grasp that drops or slips there "does not hold under the motor
   model": reported, not executed further (``skip_not_holding``), excluded from the comparison.
-- **Force budget consistent with k.** Both arms of a task run with the same per-fingertip
-  force budget ``tip_force = budget.k_scale * k0 / n_fingers`` (Barrett: 3 fingers), where
-  ``k0 = min(max ||f||, f_max)`` (eq. 4.10) is the scale at which the planner computed ``Q``:
-  the hand's total fingertip force equals the ``k`` of ``Q(G, k)``, so a grasp whose GWS
-  does not cover the task at ``k`` can actually be pushed out by the task wrench (with the
-  Barrett's own 20 N per finger every grasp covers every task many times over).
-  ``budget.k_scale`` scales it for a sensitivity run; ``budget.k_scale=null`` uses the hand's
-  own limit. Note: the trial lifts the tool before the task, and for a task whose tool
-  rests on a support (the mouse on its table) the TWC, and so ``k0``, does not contain the
-  tool's weight (the table carries it): the mouse's ``k0`` = 0.72 N is below its weight
-  0.98 N (twc@1.1.0; column ``weight_N``), so at ``k_scale = 1`` no frictional grasp can
-  lift it; the ``sensitivity.k_scale`` runs show the comparison at larger budgets. The same
+- **Force budget consistent with k.** ``Q(G, k)`` asks whether the task wrenches can be
+  resisted with a total contact normal force of ``k``. Both arms of a task run with the same
+  total budget ``k_budget = budget.k_scale * max(k0, m g)``: ``k0 = min(max ||f||, f_max)``
+  (eq. 4.10) is the scale at which the planner computed ``Q``, and the tool's weight ``m g``
+  is there because every trial lifts the tool before the task, while for a tool resting on a
+  support (the mouse on its table) the TWC, and so ``k0``, does not contain it (the mouse's
+  ``k0`` = 0.72 N < its weight 0.98 N, twc@1.1.0). Each grasp's fingertip force is
+  *calibrated* so that its squeeze (the total hand-object normal force while held, palm and
+  every link included) equals ``k_budget``: one hold at ``CALIBRATION_TIP_FORCE`` (20 N)
+  measures its squeeze, which is linear in the fingertip force, and ``tip_force = k_budget x
+  20 N / squeeze``. (``k_budget / n_fingers`` would be wrong: a power grasp squeezes about
+  7.4 N per N of fingertip force, the palm and proximal links pushing too.) A grasp whose
+  calibration hold drops gets ``k_budget / n_fingers``. ``budget.k_scale`` scales the budget
+  for a sensitivity run; ``budget.k_scale=null`` uses the hand's own 20 N. The same
   ``mu`` is the planner's friction (``plan(mu=)``) and the executor's
   (``ExecutionParams.friction``); default 0.9, the dissertation's.
 - **Statistics** (:mod:`taskgrasp.execution.stats`): Wilson 95 % CIs per rate, the exact
@@ -71,10 +73,12 @@ from taskgrasp.execution.render import (
 )
 from taskgrasp.execution.runs import (
     ARMS,
+    CALIBRATION_TIP_FORCE,
     TABLE1,
     Unit,
     arm_grasps,
     budget_tip_force,
+    calibrated_tip_force,
     judged,
     pair_grasps,
     plan_job,
@@ -120,12 +124,46 @@ def _arm_of(e: dict) -> str:
     return "task-based" if e["rank_task"] >= 0 else "epsilon-based"
 
 
-def _plan_params(params: dict, p: dict) -> dict:
-    """ExecutionParams keywords of plan ``p``: its friction ``mu`` and force budget."""
+def _grasp_params(params: dict, p: dict, e: dict | None = None) -> dict:
+    """ExecutionParams keywords of grasp ``e`` of plan ``p``: its friction ``mu`` and its
+    calibrated fingertip force (the plan's uncalibrated ``k_budget / n_fingers`` without a
+    calibration; the hand's own limit with ``budget.k_scale=null``)."""
     out = dict(params, friction=float(p["mu"]))
-    if np.isfinite(p["tip_force"]):
-        out["tip_force"] = float(p["tip_force"])
+    tip = p["tip_force"]
+    if e is not None:
+        tip = p.get("tip_forces", {}).get(e["evaluation"], tip)
+    if np.isfinite(tip):
+        out["tip_force"] = float(tip)
     return out
+
+
+def _calibration_units(cfg, plans, tools, params) -> list:
+    """One hold per grasp of each search at the calibration fingertip force."""
+    out = []
+    for p in (p for p in plans if p["kind"] == "search" and np.isfinite(p["k_scale"])):
+        pp = dict(params, friction=float(p["mu"]), tip_force=CALIBRATION_TIP_FORCE)
+        for e in p["entries"]:
+            out.append(_unit(cfg, p["task"], tools[p["task"]], p, e, "calibrate", 1, pp, None,
+                             None, pose_scale=0.0))  # fmt: skip
+    return out
+
+
+def _calibrate(plans, rows: dict) -> None:
+    """Set ``p["squeeze_at_calibration"]`` and ``p["tip_forces"]`` (evaluation -> N) of every
+    plan from the calibration holds ``rows`` ((task, plan, evaluation) -> row); a budget
+    variant uses its search's (``main``) holds."""
+    for p in plans:
+        if not np.isfinite(p["k_scale"]):
+            continue
+        search = "main" if p["kind"] == "budget" else p["plan"]
+        squeeze = {e["evaluation"]: rows[(p["task"], search, e["evaluation"])]["squeeze_N"]
+                   for e in p["entries"]}  # fmt: skip
+        p["squeeze_at_calibration"] = squeeze
+        p["tip_forces"] = {
+            ev: f
+            for ev, s in squeeze.items()
+            if np.isfinite(f := calibrated_tip_force(p["k_budget"], s))
+        }
 
 
 def _variants(cfg, planned: list) -> list:
@@ -144,7 +182,8 @@ def _variants(cfg, planned: list) -> list:
             out.append({**p, "plan": f"k x{float(ks):g}", "kind": "budget",
                         "k_scale": float(ks)})  # fmt: skip
     for p in out:
-        p["tip_force"] = (budget_tip_force(p["k0"], cfg.hand, p["k_scale"])
+        p["k_budget"] = p["k_scale"] * max(p["k0"], p.get("weight_N", 0.0))
+        p["tip_force"] = (budget_tip_force(p["k_budget"], cfg.hand)
                           if np.isfinite(p["k_scale"]) else np.nan)  # fmt: skip
     return out
 
@@ -155,7 +194,8 @@ def _unit(cfg, task, tool, plan, e, condition, trials, params, pert, dists, **me
          "condition": condition,
          "grasp": e["evaluation"], "arm": _arm_of(e), "rank_task": e["rank_task"],
          "rank_epsilon": e["rank_epsilon"], "shared": e["shared"],
-         "tip_force": params.get("tip_force", np.nan), **meta}  # fmt: skip
+         "tip_force": params.get("tip_force", np.nan),
+         "k_budget": plan.get("k_budget", np.nan), **meta}  # fmt: skip
     return Unit(name, cfg.hand, tool, e["grasp"], int(trials), unit_seed(int(cfg.seed), task),
                 "none", pert, params, dists, m)  # fmt: skip
 
@@ -163,10 +203,10 @@ def _unit(cfg, task, tool, plan, e, condition, trials, params, pert, dists, **me
 def _holds_units(cfg, plans, tools, params) -> list:
     out = []
     for p in plans:
-        pp = _plan_params(params, p)
         for e in p["entries"]:
-            out.append(_unit(cfg, p["task"], tools[p["task"]], p, e, "holds", 1, pp, None,
-                             None, pose_scale=0.0))  # fmt: skip
+            out.append(_unit(cfg, p["task"], tools[p["task"]], p, e, "holds", 1,
+                             _grasp_params(params, p, e), None, None,
+                             pose_scale=0.0))  # fmt: skip
     return out
 
 
@@ -176,7 +216,6 @@ def _task_units(cfg, plans, tools, params, pert, dists, holds) -> list:
     out = []
     for p in plans:
         task = p["task"]
-        pp = _plan_params(params, p)
         ok = {e["evaluation"]: holds[(task, p["plan"], e["evaluation"])] or not skip
               for e in p["entries"]}  # fmt: skip
         zero = [zero_wrench(d) for d in dists[task]]
@@ -185,8 +224,8 @@ def _task_units(cfg, plans, tools, params, pert, dists, holds) -> list:
                 if not ok[e["evaluation"]]:
                     continue
                 for cond, ds in (("wrench", dists[task]), ("zero_wrench", zero)):
-                    u = _unit(cfg, task, tools[task], p, e, cond, cfg.seeds, pp, pert, ds,
-                              pose_scale=1.0)  # fmt: skip
+                    u = _unit(cfg, task, tools[task], p, e, cond, cfg.seeds,
+                              _grasp_params(params, p, e), pert, ds, pose_scale=1.0)  # fmt: skip
                     if cond == "wrench" and e["rank_task"] == 0:
                         u.render, u.frames = tuple(cfg.render.size), int(cfg.render.frames)
                     out.append(u)
@@ -202,8 +241,9 @@ def _task_units(cfg, plans, tools, params, pert, dists, holds) -> list:
             for pair in pairs:
                 for e in pair:
                     for cond, ds in conds:
-                        out.append(_unit(cfg, task, tools[task], p, e, cond, sens.seeds, pp,
-                                         ps, ds, pose_scale=s))  # fmt: skip
+                        out.append(_unit(cfg, task, tools[task], p, e, cond, sens.seeds,
+                                         _grasp_params(params, p, e), ps, ds,
+                                         pose_scale=s))  # fmt: skip
     return out
 
 
@@ -319,7 +359,7 @@ def _table1(trials, plans, holds, rng, n_boot) -> pd.DataFrame:
                 "dissertation_real": TABLE1[task][k] if task in TABLE1 and k is not None
                 else np.nan,
                 "k0_N": p["k0"], "weight_N": p.get("weight_N", np.nan),
-                "tip_force_N": p["tip_force"], "failures": _failures(tw),
+                "k_budget_N": p["k_budget"], "failures": _failures(tw),
                 "source": "SIMULATED",
             })  # fmt: skip
     for arm in (*PLANNINGS, SAME):
@@ -336,7 +376,7 @@ def _table1(trials, plans, holds, rng, n_boot) -> pd.DataFrame:
             **_rate(tw), **_rate(t0, "zero_wrench_"), **_wrench_effect(tw, t0, rng, n_boot),
             "unreachable": int((tw.failure == "unreachable").sum()),
             "dissertation_real": np.mean(known) if known else np.nan,
-            "k0_N": np.nan, "weight_N": np.nan, "tip_force_N": np.nan,
+            "k0_N": np.nan, "weight_N": np.nan, "k_budget_N": np.nan,
             "failures": _failures(tw),
             "source": "SIMULATED",
         })  # fmt: skip
@@ -446,7 +486,7 @@ def _sens_runs(trials, plans, holds, cfg, rng, n_boot) -> pd.DataFrame:
                          "k_scale": p["k_scale"], "pose_scale": s,
                          "position_mm": 1e3 * float(cfg.perturbation.position) * s,
                          "angle_deg": float(cfg.perturbation.angle_deg) * s,
-                         "tip_force_N": p["tip_force"], "best_grasps":
+                         "k_budget_N": p["k_budget"], "best_grasps":
                          "coincide" if best_same else "distinct", "pairs_of_grasps": len(pairs),
                          **c, **zero, "here": _verdict(c, best_same, len(pairs)),
                          "source": "SIMULATED"})  # fmt: skip
@@ -465,7 +505,10 @@ def _grasp_rows(plans, holds, holds_rows) -> pd.DataFrame:
                          "evaluation": e["evaluation"],
                          "epsilon": float(g.epsilon), "coverage": float(g.coverage),
                          "palm_contact": bool(g.palm_contact), "contacts": len(g.contacts),
-                         "k0_N": p["k0"], "tip_force_N": p["tip_force"],
+                         "k0_N": p["k0"], "k_budget_N": p["k_budget"],
+                         "squeeze_at_20N": p.get("squeeze_at_calibration", {}).get(
+                             e["evaluation"], np.nan),
+                         "tip_force_N": _grasp_params({}, p, e).get("tip_force", np.nan),
                          "holds": holds[(p["task"], p["plan"], e["evaluation"])],
                          "holds_failure": h["failure"], "holds_max_slip_mm": h["max_slip_mm"],
                          "evaluations": p["evaluations"], "plan_s": p["seconds"]})  # fmt: skip
@@ -540,11 +583,15 @@ def main(cfg: DictConfig) -> None:
                      planning=planning, seed=int(cfg.seed), mu=mu, plan=label)
                 for label, mu in mus for task in tasks]  # fmt: skip
         t_plan = time.perf_counter()
-        plans = _variants(cfg, run_jobs(plan_job, jobs, int(cfg.n_jobs)))
-        plan_wall = time.perf_counter() - t_plan
-        for p in plans:  # the weight the lift before the task asks of the budget
+        planned = run_jobs(plan_job, jobs, int(cfg.n_jobs))
+        for p in planned:  # the weight the lift before the task asks of the budget
             p["weight_N"] = float(get_object(tools[p["task"]]).mass * 9.81)
+        plans = _variants(cfg, planned)
+        plan_wall = time.perf_counter() - t_plan
         t_exec = time.perf_counter()
+        cres = run_units(_calibration_units(cfg, plans, tools, params), int(cfg.n_jobs))
+        _calibrate(plans, {(r.rows[0]["task"], r.rows[0]["plan"], r.rows[0]["grasp"]): r.rows[0]
+                           for r in cres})  # fmt: skip
         hres = run_units(_holds_units(cfg, plans, tools, params), int(cfg.n_jobs))
         holds_rows = {(r.rows[0]["task"], r.rows[0]["plan"], r.rows[0]["grasp"]): r.rows[0]
                       for r in hres}  # fmt: skip

@@ -21,7 +21,9 @@ seeds: 20            # paired seeds per grasp and condition (seed i: the same po
 per_arm: 3           # distinct grasps per arm: top by Q (task-based), top by epsilon
 mu: 0.9              # friction: the planner's plan(mu=) AND the executor's params.friction
 budget:
-  k_scale: 1.0       # tip_force = k_scale * k0 / n_fingers (k0 of the task, eq. 4.10);
+  k_scale: 1.0       # total normal-force budget k_budget = k_scale * max(k0, m g) (k0 of the
+                     # task, eq. 4.10; the weight because the tool is lifted first); each
+                     # grasp's tip_force is calibrated so its squeeze equals k_budget;
                      # null = the hand's own 20 N per fingertip
 skip_not_holding: true  # a grasp failing the holds check is reported, not executed further
 slip:                # judged post hoc from each trial's largest recorded slip (mm, deg)

@@ -51,7 +51,9 @@ __all__ = [
     "Unit",
     "UnitResult",
     "arm_grasps",
+    "CALIBRATION_TIP_FORCE",
     "budget_tip_force",
+    "calibrated_tip_force",
     "distinct_grasps",
     "judged",
     "lift_job",
@@ -105,6 +107,22 @@ def budget_tip_force(k: float, hand: str = "barrett", k_scale: float = 1.0) -> f
     if hand not in N_FINGERS:
         raise ValueError(f"budget: hand {hand!r} has no finger count; known: {list(N_FINGERS)}")
     return float(k_scale) * float(k) / N_FINGERS[hand]
+
+
+#: Fingertip force (N) of the calibration hold: the squeeze is linear in the budget
+#: (tests/execution/test_executor_wrench.py), so one hold at the hand's own limit gives the
+#: squeeze per N of fingertip force of each grasp.
+CALIBRATION_TIP_FORCE = 20.0
+
+
+def calibrated_tip_force(k_total: float, squeeze: float,
+                         at: float = CALIBRATION_TIP_FORCE) -> float:  # fmt: skip
+    """Fingertip force (N) that makes a grasp's squeeze (total hand-object normal force)
+    equal ``k_total``, from its squeeze ``squeeze`` (N) measured at fingertip force ``at``
+    (N); NaN when the calibration hold measured no squeeze (the object fell out)."""
+    if not (np.isfinite(squeeze) and squeeze > 0):
+        return float("nan")
+    return float(k_total) * float(at) / float(squeeze)
 
 
 def zero_wrench(dist: TaskDisturbance) -> TaskDisturbance:

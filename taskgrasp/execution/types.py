@@ -445,6 +445,13 @@ class ExecutionResult:
     def max_angle(self) -> float:
         return float(self.slip_angle.max()) if len(self.slip_angle) else float("nan")
 
+    @property
+    def squeeze(self) -> float:
+        """Median total normal force (N) over the lift and hold records (NaN without them):
+        the grasp's squeeze before any task."""
+        held = self.normal_force[self.phase_trace == "lift"] if len(self.normal_force) else []
+        return float(np.median(held)) if len(held) else float("nan")
+
     def summary(self) -> dict:
         """Scalar columns for a table row."""
         return {
@@ -463,6 +470,7 @@ class ExecutionResult:
             "backoff_mm": 1e3 * self.backoff,
             "max_wrist_rotation_deg": np.rad2deg(self.max_wrist_rotation),
             "regrasps": self.regrasps,
+            "squeeze_N": self.squeeze,
             "sim_s": self.sim_seconds,
             "wall_s": self.wall_seconds,
         }

@@ -46,7 +46,7 @@ def task_store(experiment):
 TABLE1_COLUMNS = {"task", "planning", "grasps", "does_not_hold", "no_grasp", "trials",
                   "successes", "success_sim", "ci_lo", "ci_hi", "zero_wrench_success_sim",
                   "zero_wrench_ci_lo", "zero_wrench_ci_hi", "wrench_effect", "wrench_effect_lo",
-                  "wrench_effect_hi", "unreachable", "dissertation_real", "k0_N", "tip_force_N",
+                  "wrench_effect_hi", "unreachable", "dissertation_real", "k0_N", "k_budget_N",
                   "source"}  # fmt: skip
 COMPARISON_COLUMNS = {"task", "best_grasps", "pairs", "task_based_sim", "epsilon_based_sim",
                       "difference", "diff_lo", "diff_hi", "mcnemar_b", "mcnemar_c", "mcnemar_p",
@@ -76,8 +76,8 @@ def test_task_execution_logs_table1_beside_the_dissertation(task_store):
     _ordered(t1, "success_sim", "ci_lo", "ci_hi")
     _ordered(t1, "zero_wrench_success_sim", "zero_wrench_ci_lo", "zero_wrench_ci_hi")
     _ordered(t1, "wrench_effect", "wrench_effect_lo", "wrench_effect_hi")
-    # the budget: k0 of the task over the Barrett's 3 fingers
-    assert t1.tip_force_N[0] == pytest.approx(t1.k0_N[0] / 3)
+    # the budget: k0 of the task, or the tool's weight when larger (it is lifted first)
+    assert t1.k_budget_N[0] == pytest.approx(max(t1.k0_N[0], t1.weight_N[0]))
     grasps = _table(run.info.run_id, "planned_grasps")
     assert set(grasps.planning) <= {"task-based", "epsilon-based", "same grasp", "no grasp"}
     assert grasps.holds.isin([True, False]).all()

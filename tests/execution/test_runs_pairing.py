@@ -15,6 +15,7 @@ from taskgrasp.execution.runs import (
     Unit,
     arm_grasps,
     budget_tip_force,
+    calibrated_tip_force,
     distinct_grasps,
     judged,
     pair_grasps,
@@ -165,8 +166,11 @@ def test_zero_wrench_control_keeps_times_and_motion_and_zeroes_the_wrench():
 
 @pytest.mark.slow
 def test_zero_wrench_control_removes_a_wrench_that_pulls_the_grasp_apart():
-    """A held power wrap: a 150 N pull along the cylinder axis (replayed at its COM while the
-    wrist moves) pulls it out of the hand; its zero-wrench control, same motion, holds."""
+    """A held power wrap (flexion axes along the cylinder axis, as in
+    test_executor_wrench.py): a 150 N pull along the cylinder axis (replayed at its COM while
+    the wrist moves) exceeds its friction capacity (about 0.9 x 150 N of squeeze at the
+    default 20 N per fingertip) and pulls it out of the hand; its zero-wrench control, same
+    motion, holds."""
     from taskgrasp.execution.executor import ExecutionParams, Executor
     from taskgrasp.models.hands import HANDS
     from taskgrasp.models.objects import get_object
@@ -174,7 +178,7 @@ def test_zero_wrench_control_removes_a_wrench_that_pulls_the_grasp_apart():
 
     barrett, cyl = HANDS["barrett"](), get_object("cylinder")
     T_palm = np.eye(4)
-    T_palm[:3, :3] = np.column_stack([(0, 0, 1), np.cross((0, -1, 0), (0, 0, 1)), (0, -1, 0)])
+    T_palm[:3, :3] = np.column_stack([(1, 0, 0), (0, 0, 1), (0, -1, 0)])
     T_palm[:3, 3] = (0, 0.15, 0)
     q0 = barrett.zero()
     g = autograsp(barrett, cyl, approach(barrett, cyl, wrist_from_palm(barrett, T_palm, q0), q0),
@@ -254,3 +258,28 @@ def test_table5_keeps_objects_without_a_grasp_and_does_not_count_unreachable():
     # frying pan: 4 trials that never happened count as failures in the last row only
     last = o.loc["overall (objects without an executable grasp = failures)"]
     assert (last.trials, last.successes) == (5 + 4, 3)
+
+
+def test_each_grasp_gets_the_tip_force_whose_squeeze_is_the_budget():
+    """k_budget = k_scale x max(k0, m g); a grasp that squeezed S N at 20 N per fingertip
+    gets k_budget x 20 / S (the squeeze is linear in the fingertip force); a budget variant
+    reuses its search's calibration; a grasp whose calibration hold measured no squeeze keeps
+    the uncalibrated k_budget / 3."""
+    from experiments.task_execution import _calibrate, _grasp_params, _variants
+
+    assert calibrated_tip_force(6.0, 120.0) == pytest.approx(1.0)
+    assert np.isnan(calibrated_tip_force(6.0, 0.0))
+    planned = {"coverage": [G(5, 0.1)], "epsilon": [G(4, 0.4)]}
+    cfg = _cfg(sensitivity={"grasps": 1, "seeds": 3, "pose_scale": [1.0], "mu": [],
+                            "k_scale": [1.0, 4.0]})  # fmt: skip
+    plans = _variants(cfg, [{"task": "t", "plan": "main", "mu": 0.9, "k0": 0.72,
+                             "weight_N": 0.98, **planned}])  # fmt: skip
+    assert [p["k_budget"] for p in plans] == pytest.approx([0.98, 4 * 0.98])
+    rows = {("t", "main", 5): {"squeeze_N": 98.0}, ("t", "main", 4): {"squeeze_N": float("nan")}}
+    _calibrate(plans, rows)
+    main, k4 = plans
+    g5, g4 = ({"evaluation": 5}, {"evaluation": 4})
+    assert _grasp_params({}, main, g5)["tip_force"] == pytest.approx(0.98 * 20 / 98.0)
+    assert _grasp_params({}, k4, g5)["tip_force"] == pytest.approx(4 * 0.98 * 20 / 98.0)
+    assert _grasp_params({}, main, g4)["tip_force"] == pytest.approx(0.98 / 3)
+    assert _grasp_params({}, main, g5)["friction"] == 0.9
