@@ -35,7 +35,7 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
 from experiments._tracking import tracked_run
-from taskgrasp.execution.executor import ExecutionParams
+from taskgrasp.execution.executor import ExecutionInputError, ExecutionParams
 from taskgrasp.execution.render import (
     pick_traces,
     plot_frame_strip,
@@ -45,6 +45,7 @@ from taskgrasp.execution.render import (
 from taskgrasp.execution.runs import (
     TABLE5,
     TABLE5_OVERALL,
+    check_execution_params,
     judged,
     lift_job,
     rethreshold,
@@ -123,20 +124,10 @@ def _sens_slip(trials: pd.DataFrame, plans: pd.DataFrame, grid) -> pd.DataFrame:
 
 
 def _check(cfg, params: dict) -> None:
-    if "friction" in params:
-        raise SystemExit(
-            "taskgrasp: error: params.friction is set by mu (the planner's and the executor's "
-            f"friction); found params.friction={params['friction']}. Use mu=... instead."
-        )
-    ExecutionParams(**params)  # a bad override fails here, before any planning
-    rec_mm, rec_deg = 1e3 * float(params.get("pos_tol", 0.02)), params.get("angle_tol_deg", 15.0)
-    for g in [cfg.slip.primary, *cfg.slip.grid]:
-        if float(g[0]) > rec_mm + 1e-9 or float(g[1]) > rec_deg + 1e-9:
-            raise SystemExit(
-                f"taskgrasp: error: slip tolerance {list(g)} (mm, deg) is looser than the "
-                f"recording tolerance params.pos_tol={rec_mm / 1e3} m / params.angle_tol_deg="
-                f"{rec_deg}; raise params.pos_tol / params.angle_tol_deg."
-            )
+    try:
+        check_execution_params(params, [cfg.slip.primary, *cfg.slip.grid])
+    except ExecutionInputError as err:
+        raise SystemExit(f"taskgrasp: error: {err}") from None
 
 
 @hydra.main(config_path="../conf", config_name="experiment/lift_success", version_base="1.3")

@@ -64,7 +64,12 @@ from omegaconf import DictConfig, OmegaConf
 from experiments._tracking import tracked_run
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
-from taskgrasp.execution.executor import ExecutionParams, performed_task, task_disturbance
+from taskgrasp.execution.executor import (
+    ExecutionInputError,
+    ExecutionParams,
+    performed_task,
+    task_disturbance,
+)
 from taskgrasp.execution.render import (
     pick_traces,
     plot_frame_strip,
@@ -79,6 +84,7 @@ from taskgrasp.execution.runs import (
     arm_grasps,
     budget_tip_force,
     calibrated_tip_force,
+    check_execution_params,
     judged,
     pair_grasps,
     plan_job,
@@ -534,22 +540,10 @@ def _primary(rows: list, cfg) -> pd.DataFrame:
 
 
 def _check(cfg, params: dict) -> None:
-    if "friction" in params:
-        raise SystemExit(
-            "taskgrasp: error: params.friction is set by mu (the planner's and the executor's "
-            f"friction); found params.friction={params['friction']}. Use mu=... instead."
-        )
-    ExecutionParams(**params)  # a bad override fails here, before any planning
-    pos_mm, deg = (float(x) for x in cfg.slip.primary)
-    rec_mm, rec_deg = 1e3 * float(params.get("pos_tol", 0.02)), params.get("angle_tol_deg", 15.0)
-    worst = max([(pos_mm, deg)] + [tuple(map(float, g)) for g in cfg.slip.grid])
-    if any(float(g[0]) > rec_mm + 1e-9 or float(g[1]) > rec_deg + 1e-9
-           for g in [cfg.slip.primary, *cfg.slip.grid]):  # fmt: skip
-        raise SystemExit(
-            f"taskgrasp: error: slip tolerances must be within the recording tolerance "
-            f"params.pos_tol={rec_mm / 1e3} m / params.angle_tol_deg={rec_deg}; found "
-            f"{worst}. Raise params.pos_tol / params.angle_tol_deg."
-        )
+    try:
+        check_execution_params(params, [cfg.slip.primary, *cfg.slip.grid])
+    except ExecutionInputError as err:
+        raise SystemExit(f"taskgrasp: error: {err}") from None
 
 
 @hydra.main(config_path="../conf", config_name="experiment/task_execution", version_base="1.3")

@@ -40,7 +40,13 @@ from taskgrasp.planning.evaluate import table_support
 from taskgrasp.planning.plan import PlannedGrasp
 from taskgrasp.planning.select import rank as rank_grasps
 
-from .executor import ExecutionParams, Executor, Perturbation, TaskDisturbance
+from .executor import (
+    ExecutionInputError,
+    ExecutionParams,
+    Executor,
+    Perturbation,
+    TaskDisturbance,
+)
 
 __all__ = [
     "ARMS",
@@ -54,6 +60,7 @@ __all__ = [
     "CALIBRATION_TIP_FORCE",
     "budget_tip_force",
     "calibrated_tip_force",
+    "check_execution_params",
     "distinct_grasps",
     "judged",
     "lift_job",
@@ -123,6 +130,31 @@ def calibrated_tip_force(k_total: float, squeeze: float,
     if not (np.isfinite(squeeze) and squeeze > 0):
         return float("nan")
     return float(k_total) * float(at) / float(squeeze)
+
+
+def check_execution_params(params: dict, slip_tolerances) -> ExecutionParams:
+    """Validate an experiment's ExecutionParams overrides before any planning.
+
+    ``params`` must not set ``friction`` (the experiments' ``mu`` sets the planner's and the
+    executor's friction together); every ``(mm, deg)`` of ``slip_tolerances`` must lie within
+    the recording tolerance ``pos_tol`` / ``angle_tol_deg`` (a trial stops recording beyond
+    it, so looser tolerances cannot be judged post hoc). Raises ExecutionInputError.
+    """
+    if "friction" in params:
+        raise ExecutionInputError(
+            "params.friction is set by mu (the planner's and the executor's friction); found "
+            f"params.friction={params['friction']}. Use mu=... instead."
+        )
+    p = ExecutionParams(**params)
+    rec_mm, rec_deg = 1e3 * p.pos_tol, p.angle_tol_deg
+    for mm, deg in slip_tolerances:
+        if float(mm) > rec_mm + 1e-9 or float(deg) > rec_deg + 1e-9:
+            raise ExecutionInputError(
+                f"slip tolerance ({float(mm):g} mm, {float(deg):g} deg) is looser than the "
+                f"recording tolerance params.pos_tol={p.pos_tol} m / params.angle_tol_deg="
+                f"{p.angle_tol_deg}; raise params.pos_tol / params.angle_tol_deg."
+            )
+    return p
 
 
 def zero_wrench(dist: TaskDisturbance) -> TaskDisturbance:

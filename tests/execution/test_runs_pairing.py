@@ -283,3 +283,17 @@ def test_each_grasp_gets_the_tip_force_whose_squeeze_is_the_budget():
     assert _grasp_params({}, k4, g5)["tip_force"] == pytest.approx(4 * 0.98 * 20 / 98.0)
     assert _grasp_params({}, main, g4)["tip_force"] == pytest.approx(0.98 / 3)
     assert _grasp_params({}, main, g5)["friction"] == 0.9
+
+
+def test_execution_params_are_checked_before_planning():
+    from taskgrasp.execution.executor import ExecutionInputError
+    from taskgrasp.execution.runs import check_execution_params
+
+    p = check_execution_params({"pos_tol": 0.03, "angle_tol_deg": 20.0}, [(20, 15), (30, 20)])
+    assert p.pos_tol == 0.03
+    with pytest.raises(ExecutionInputError, match="Use mu="):
+        check_execution_params({"friction": 0.5}, [])
+    with pytest.raises(ExecutionInputError, match="looser than the recording tolerance"):
+        check_execution_params({"pos_tol": 0.02}, [(30, 10)])
+    with pytest.raises(ExecutionInputError, match="pos_tol"):
+        check_execution_params({"pos_tol": -1.0}, [])
