@@ -31,6 +31,25 @@ __all__ = ["add_plan_parser", "cmd_plan"]
 _EXTRA = {"out": None, "render": 3, "save": True}
 
 
+_SCALARS = {"bool": (bool,), "int": (int,), "float": (int, float), "str": (str,)}
+
+
+def _check_type(key: str, value) -> None:
+    """Refuse a value of the wrong scalar type for a plan() keyword (from its annotation)."""
+    param = inspect.signature(plan).parameters.get(key)
+    if param is None or value is None:
+        return
+    names = {t.strip() for t in str(param.annotation).split("|")} & set(_SCALARS)
+    if not names:
+        return
+    ok = tuple(t for n in names for t in _SCALARS[n])
+    if isinstance(value, bool) and "bool" not in names or not isinstance(value, ok):
+        raise ValueError(
+            f"plan: {key} expects {' or '.join(sorted(names))}; found {value!r} "
+            f"(e.g. {key}={param.default if param.default is not None else 16})"
+        )
+
+
 def _parse(pairs: list[str]) -> dict:
     from omegaconf import OmegaConf
 
@@ -42,7 +61,9 @@ def _parse(pairs: list[str]) -> dict:
         key = pair.split("=", 1)[0]
         if key not in allowed:
             raise ValueError(f"plan: unknown key {key!r}; keys: {', '.join(sorted(allowed))}")
-        out.update(OmegaConf.to_container(OmegaConf.from_dotlist([pair])))
+        value = OmegaConf.to_container(OmegaConf.from_dotlist([pair]))[key]
+        _check_type(key, value)
+        out[key] = value
     if "object" not in out:
         raise ValueError("plan: give the object, e.g. `taskgrasp plan object=mug task=pour`")
     return out

@@ -105,6 +105,9 @@ def test_plan_rejects_bad_names(store):
         (["object=mug", "hand=robo"], "hands: barrett, shadow"),
         (["object=mug", "colour=red"], "unknown key 'colour'"),
         (["mug"], "expected key=value"),
+        (["object=mug", "finalist_m=abc"], "finalist_m expects int; found 'abc'"),
+        (["object=mug", "max_labels=2.5"], "max_labels expects int; found 2.5"),
+        (["object=mug", "mu=high"], "mu expects float; found 'high'"),
     ],
 )
 def test_plan_command_fails_in_one_line(store, capsys, pairs, message):
