@@ -40,6 +40,17 @@ def test_experiment_config_composes(name):
 @pytest.mark.parametrize("path", GROUP_FILES, ids=lambda p: str(p.relative_to(CONF)))
 def test_every_group_option_composes(path):
     group = path.parent.relative_to(CONF).as_posix()
+    if path.read_text().startswith("# @package _global_"):
+        # a global option (e.g. power=full) is selected in the experiments that list its group
+        users = sorted(p.stem for p in (CONF / "experiment").glob("*.yaml")
+                       if f"/{group}:" in p.read_text())  # fmt: skip
+        assert users, f"no experiment lists the group {group!r} in its defaults"
+        want = OmegaConf.to_container(OmegaConf.load(path))
+        for name in users:
+            with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+                cfg = compose(f"experiment/{name}", overrides=[f"{group}={path.stem}"])
+            assert {k: OmegaConf.to_container(cfg)[k] for k in want} == want, name
+        return
     if group.startswith("hydra/"):  # Hydra's own groups: select the option in an experiment
         primary, override = "experiment/glove_summary", f"{group}={path.stem}"
     else:  # a group of ours: compose the option on its own
