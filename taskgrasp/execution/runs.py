@@ -227,7 +227,6 @@ def run_unit(unit: Unit) -> UnitResult:
     """Execute ``unit.trials`` trials of ``unit.grasp`` (trial ``i``: :meth:`Unit.draw` and
     :meth:`Unit.disturbance`). Frames (``unit.frames``) are kept of the first successful
     trial, else of trial 0 (``frames_trial``)."""
-
     t0 = time.perf_counter()
     hand = HANDS[unit.hand]()
     obj = get_object(unit.object)
@@ -281,7 +280,6 @@ def pick_reachable(hand, obj, grasps, support: str = "table"):
     """``(index, grasp)`` of the first of ``grasps`` whose pre-grasp does not overlap the object
     or the table at the nominal pose (a robot would not try an approach from under the table),
     or ``(None, None)``."""
-
     with Executor(hand) as ex:
         for i, g in enumerate(grasps):
             if ex.reach_failure(obj, g, support=support) is None:
@@ -321,7 +319,6 @@ def plan_task_grasps(object_name: str, task: str, *, hand: str = "barrett", gras
     ``top_n`` long; ``k0`` is the task's ``min(max ||f||, f_max)`` (eq. 4.10) at which the
     coverage was computed.
     """
-
     t0 = time.perf_counter()
     res = plan(object_name, hand, task=task, grasp_type=grasp_type, planner=planner,
                rank="coverage", top_n=4 * top_n, seed=seed, max_labels=max_labels,
@@ -329,24 +326,8 @@ def plan_task_grasps(object_name: str, task: str, *, hand: str = "barrett", gras
     good = [e for e in res.evaluations if e.scored and e.force_closure]
     order = rank_grasps(good, "epsilon")[: 4 * top_n] if good else []
     by_eps = [
-        PlannedGrasp(
-            hand=res.grasps[0].hand if res.grasps else hand,
-            object=object_name,
-            task=task,
-            grasp_type=grasp_type,
-            rank=r,
-            T_object_wrist=good[i].T_object_wrist,
-            q_start=good[i].q_start,
-            q=good[i].q,
-            contacts=good[i].contacts,
-            epsilon=good[i].epsilon,
-            volume=good[i].volume,
-            coverage=good[i].coverage,
-            effort=float("nan"),
-            force_closure=good[i].force_closure,
-            palm_contact=good[i].palm_contact,
-            evaluation=good[i].index,
-            meta=dict(good[i].meta),
+        PlannedGrasp.from_evaluation(
+            good[i], hand=res.hand, object=object_name, task=task, grasp_type=res.grasp_type, rank=r
         )  # fmt: skip
         for r, i in enumerate(order)
     ]

@@ -85,6 +85,15 @@ class PlannedGrasp:
     evaluation: int
     meta: dict = field(default_factory=dict)
 
+    @classmethod
+    def from_evaluation(cls, e: Evaluation, *, hand: str, object: str, task: str | None,
+                        grasp_type: str | None, rank: int,
+                        effort: float = float("nan")) -> PlannedGrasp:  # fmt: skip
+        """The planned grasp of a scored candidate ``e``, ranked ``rank``."""
+        return cls(hand, object, task, grasp_type, rank, e.T_object_wrist, e.q_start, e.q,
+                   e.contacts, e.epsilon, e.volume, e.coverage, float(effort), e.force_closure,
+                   e.palm_contact, e.index, dict(e.meta))  # fmt: skip
+
     @property
     def label(self) -> int:
         return int(self.meta.get("label", -1))
@@ -460,13 +469,17 @@ def planned_grasps(
         rank_grasps(good, rank, effort=effort, weight=weight, threshold=threshold) if good else []
     )
     return [
-        PlannedGrasp(inputs.hand.name, inputs.object, task, inputs.robot_type, r,
-                     good[i].T_object_wrist,
-                     good[i].q_start, good[i].q, good[i].contacts, good[i].epsilon,
-                     good[i].volume, good[i].coverage, float(effort[i]), good[i].force_closure,
-                     good[i].palm_contact, good[i].index, dict(good[i].meta))
+        PlannedGrasp.from_evaluation(
+            good[i],
+            hand=inputs.hand.name,
+            object=inputs.object,
+            task=task,
+            grasp_type=inputs.robot_type,
+            rank=r,
+            effort=effort[i],
+        )  # fmt: skip
         for r, i in enumerate(order[:top_n])
-    ]  # fmt: skip
+    ]
 
 
 def plan(
