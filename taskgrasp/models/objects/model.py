@@ -162,6 +162,10 @@ class ObjectModel:
     regions : dict
         Named design-frame boxes ``name -> ((xmin, ymin, zmin), (xmax, ymax, zmax))`` of the
         object's parts (handle, body, ...), used to define thumb-label regions.
+    mesh_digest : str or None
+        ``sha256:<hex>`` of the mesh file's bytes (imported objects).
+    dataset_ref : str or None
+        ``name@version`` of the stored object this model was loaded from (imported objects).
     """
 
     name: str
@@ -180,6 +184,8 @@ class ObjectModel:
     description: str = ""
     design_mesh: trimesh.Trimesh | None = field(default=None, repr=False)
     regions: dict = field(default_factory=dict, repr=False)
+    mesh_digest: str | None = None
+    dataset_ref: str | None = None
 
     @property
     def volume(self) -> float:
