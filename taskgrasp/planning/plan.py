@@ -31,6 +31,7 @@ from .annealing import anneal
 from .evaluate import Evaluation, Evaluator, TaskWrenches
 from .finalists import rescore_finalists
 from .inputs import load_arm, load_labels, load_task, load_task_motion
+from .request import check_values
 from .search import coarse_to_fine, grid_search, score_key, spread_stage
 from .select import rank as rank_grasps
 from .thumb import PlanningInputError, SearchGrid
@@ -587,6 +588,7 @@ def plan(
     optionally :func:`~taskgrasp.planning.finalists.rescore_finalists`,
     :func:`motion_effort`, :func:`planned_grasps`, then the :class:`PlanResult`.
     """
+    check_values(task, locals())
     rank = check_request(
         object,
         hand,
