@@ -19,7 +19,6 @@ from pathlib import Path
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.hands import HANDS
-from taskgrasp.models.objects import get_object
 from taskgrasp.sim.render import plot_grasp, write_grasp_html
 
 from .dataset import save_grasps
@@ -115,7 +114,7 @@ def cmd_plan(args) -> int:
         out = Path(extra["out"] or paths.project_root() / "outputs" / "plan"
                    / f"{result.object}_{kw.get('hand', 'barrett')}_{stamp}")  # fmt: skip
         out.mkdir(parents=True, exist_ok=True)
-        hand, obj = HANDS[kw.get("hand", "barrett")](), get_object(result.object)
+        hand, obj = HANDS[kw.get("hand", "barrett")](), result.obj
         for g in result.grasps[:n_render]:
             title = f"#{g.rank} epsilon {g.epsilon:.3f}"
             if g.coverage == g.coverage:  # a task was given (coverage is not NaN)

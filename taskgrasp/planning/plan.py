@@ -118,6 +118,8 @@ class PlanResult:
     task_wrenches : TaskWrenches or None
     config : dict
         The plan's arguments (for provenance).
+    obj : ObjectModel or None
+        The object planned on (its mesh, frames and, for imported objects, file digest).
     """
 
     object: str
@@ -131,6 +133,7 @@ class PlanResult:
     seconds: float
     task_wrenches: TaskWrenches | None = None
     config: dict = field(default_factory=dict)
+    obj: object = None
 
     @property
     def n_evaluations(self) -> int:
@@ -655,4 +658,5 @@ def plan(
                   labels_ref=labels_ref, support=None if ev.support is None
                   else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip
     return PlanResult(object, inputs.hand.name, task, inputs.robot_type, planner, rank, grasps,
-                      evals, time.perf_counter() - t0, inputs.task_wrenches, config)  # fmt: skip
+                      evals, time.perf_counter() - t0, inputs.task_wrenches, config,
+                      inputs.obj)  # fmt: skip
