@@ -102,11 +102,14 @@ __all__ = [
     "resolve_point",
     "sample_wrench_spec",
     "wrench_spec_names",
+    "wrench_spec_ref",
     "wrench_task",
 ]
 
 #: Data source of a TWC drawn from a wrench specification (neither recorded nor simulated).
 SOURCE = "specified"
+#: Prefix of a task argument that names a wrench spec: ``task=wrench:<name|path>``.
+WRENCH_PREFIX = "wrench:"
 #: Frames a point or axis may be given in.
 FRAMES = ("file", "object")
 #: Standard gravity used by the project's simulations, m/s^2.
@@ -580,6 +583,20 @@ def _wrench_dir() -> Path:
 def wrench_spec_names() -> list[str]:
     """The wrench specifications in ``conf/task_wrench/``."""
     return sorted(p.stem for p in _wrench_dir().glob("*.yaml"))
+
+
+def wrench_spec_ref(task: str) -> str | None:
+    """The spec name or path of a ``wrench:<name|path>`` task argument; ``None`` for any other
+    task (a demonstrated task of the ``twc`` dataset)."""
+    if not isinstance(task, str) or not task.startswith(WRENCH_PREFIX):
+        return None
+    ref = task[len(WRENCH_PREFIX) :].strip()
+    if not ref:
+        raise WrenchSpecError(
+            f"task {task!r} names no wrench spec; expected wrench:<name> (one of "
+            f"{', '.join(wrench_spec_names())}) or wrench:<path/to/spec.yaml>"
+        )
+    return ref
 
 
 def load_wrench_spec(name_or_path: str | Path) -> WrenchSpec:

@@ -23,6 +23,7 @@ from taskgrasp.tasks.wrench_spec import (
     resolve_point,
     sample_wrench_spec,
     wrench_spec_names,
+    wrench_spec_ref,
     wrench_task,
 )
 
@@ -291,3 +292,11 @@ def test_loader_names_the_known_specs(tmp_path: Path):
     path.write_text("components:\n  - {type: weight, frequency: 1, tilt_deg: 10}\n")
     s = load_wrench_spec(path)
     assert s.name == "mine" and s.components[0].tilt_deg == (0.0, 10.0)
+
+
+def test_task_argument_prefix():
+    assert wrench_spec_ref("wrench:push_axial") == "push_axial"
+    assert wrench_spec_ref("wrench:specs/mine.yaml") == "specs/mine.yaml"
+    assert wrench_spec_ref("hammer_strike") is None
+    with pytest.raises(WrenchSpecError, match="names no wrench spec"):
+        wrench_spec_ref("wrench:")
