@@ -16,10 +16,19 @@ from taskgrasp import paths
 from taskgrasp.catalog import build_dataset, load_recipe
 from taskgrasp.data.errors import DatasetNotFoundError
 from taskgrasp.models.arms import ARMS, Payload
+from taskgrasp.models.objects import get_object
 from taskgrasp.models.objects.labels import ThumbLabels
+from taskgrasp.tasks.mapping import (
+    check_task_tool,
+    map_task_motion,
+    map_task_wrenches,
+    mapped_source,
+)
 from taskgrasp.tasks.sampling import downsample
 from taskgrasp.tasks.tms import task_motion
 from taskgrasp.tasks.twc import twc_arrays
+from taskgrasp.tasks.wrench_spec import SOURCE as SPECIFIED
+from taskgrasp.tasks.wrench_spec import wrench_spec_names, wrench_spec_ref, wrench_task
 
 from .evaluate import TaskWrenches
 from .thumb import PlanningInputError
@@ -87,47 +96,100 @@ def load_task(
     n: int = 500,
     seed: int = 0,
     ref: str | None = None,
-    tool: str | None = None,
+    task_from: str | None = None,
 ) -> TaskWrenches:
-    """The wrenches a grasp must supply for ``task``: its task wrench cluster (twc dataset),
-    down-sampled to ``n`` (seeded), negated and with torques divided by the object's
-    characteristic length (:meth:`TaskWrenches.from_twc`). ``tool`` (default ``obj.name``) is
-    the library name the task must have been demonstrated with."""
+    """The wrenches a grasp of ``obj`` must supply for ``task`` (:meth:`TaskWrenches.from_twc`:
+    negated, torques divided by the object's characteristic length).
+
+    Parameters
+    ----------
+    task : str
+        A task of the ``twc`` dataset, down-sampled to ``n`` rows (seeded), or
+        ``wrench:<name|path>``: a wrench specification (``conf/task_wrench/``) sampled ``n``
+        times for ``obj`` (:func:`taskgrasp.tasks.wrench_spec.wrench_task`).
+    obj : ObjectModel
+        The object planned on. A ``twc`` task must have been demonstrated with this very object
+        (:func:`taskgrasp.tasks.mapping.check_task_tool`), unless ``task_from`` maps it.
+    task_from : str, optional
+        The library tool the task was demonstrated with: its wrenches are mapped onto ``obj``
+        explicitly (principal frames matched, forces x mass ratio, torques x mass x size ratio;
+        :func:`taskgrasp.tasks.mapping.map_task_wrenches`).
+    """
     import pyarrow.compute as pc
 
+    rng = np.random.default_rng(seed)
+    spec = wrench_spec_ref(task)
+    if spec is not None:
+        if task_from is not None:
+            raise PlanningInputError(
+                f"task {task!r} is a wrench specification, built for any object; task_from "
+                "maps a demonstrated task, so drop it"
+            )
+        w = wrench_task(spec, obj, rng, n=n)
+        return TaskWrenches.from_twc(task, w, obj.characteristic_length, f_max=f_max,
+                                     source=SPECIFIED)  # fmt: skip
     table, manifest = _table(store, "twc", ref)
     tasks = sorted(set(table["task"].to_pylist()))
     if task not in tasks:
         raise PlanningInputError(
-            f"task {task!r} is not in {manifest.ref}; tasks: {', '.join(tasks)}"
+            f"task {task!r} is not in {manifest.ref}; tasks: {', '.join(tasks)}, or "
+            f"wrench:<spec> ({', '.join(wrench_spec_names())} or a YAML path)"
         )
     rows = table.filter(pc.equal(table["task"], task))
     used = rows["tool"][0].as_py()
-    if used != (tool or obj.name):
+    source_obj = _task_source(task, used, obj, task_from)
+    w = downsample(twc_arrays(rows), n, rng)
+    provenance = manifest.provenance.source
+    if source_obj is not obj:
+        w = map_task_wrenches(w, source_obj, obj)
+        provenance = mapped_source(provenance)
+    return TaskWrenches.from_twc(task, w, obj.characteristic_length, f_max=f_max,
+                                 source=provenance)  # fmt: skip
+
+
+def _task_source(task: str, used: str, obj, task_from: str | None):
+    """The object a twc task's wrenches are in: ``obj`` itself, or the mapped ``task_from``."""
+    if task_from is None:
+        check_task_tool(used, obj)
+        return obj
+    if task_from != used:
         raise PlanningInputError(
-            f"task {task!r} was demonstrated with {used!r}, not {tool or obj.name!r}; its "
-            f"wrenches are in {used!r}'s frame. Plan on object={used} (or demonstrate the task "
-            "with your object)."
+            f"task {task!r} was demonstrated with {used!r}, not {task_from!r}; give "
+            f"task_from={used}"
         )
-    w = downsample(twc_arrays(rows), n, np.random.default_rng(seed))
-    return TaskWrenches.from_twc(
-        task, w, obj.characteristic_length, f_max=f_max, source=manifest.provenance.source
-    )
+    return get_object(used)
 
 
-def load_task_motion(store, task: str, *, twc_ref: str | None = None, tms_ref: str | None = None):
-    """The first demonstration of ``task`` as a TaskMotion (tms + twc datasets)."""
+def load_task_motion(
+    store,
+    task: str,
+    obj=None,
+    *,
+    twc_ref: str | None = None,
+    tms_ref: str | None = None,
+    task_from: str | None = None,
+):
+    """The first demonstration of ``task`` as a TaskMotion (tms + twc datasets), mapped onto
+    ``obj`` when ``task_from`` is given (:func:`taskgrasp.tasks.mapping.map_task_motion`)."""
     import pyarrow.compute as pc
 
+    if wrench_spec_ref(task) is not None:
+        raise PlanningInputError(
+            f"task {task!r} is a wrench specification: it has no motion, so there is no motion "
+            "effort; rank by coverage (or epsilon), or use a demonstrated task with task_from"
+        )
     tms, _ = _table(store, "tms", tms_ref)
     twc, _ = _table(store, "twc", twc_ref)
     rows = tms.filter(pc.equal(tms["task"], task))
     if rows.num_rows == 0:
         raise PlanningInputError(f"task {task!r} has no motion in the tms dataset")
     first = rows.sort_by([("demonstrator", "ascending"), ("trial", "ascending")])
-    return task_motion(
+    motion = task_motion(
         tms, twc, task, first["demonstrator"][0].as_py(), int(first["trial"][0].as_py())
     )
+    if task_from is not None and obj is not None:
+        return map_task_motion(motion, get_object(task_from), obj)
+    return motion
 
 
 @dataclass(frozen=True)

@@ -337,6 +337,7 @@ def resolve_inputs(
     seed: int = 0,
     twc_ref: str | None = None,
     grid: SearchGrid | None = None,
+    task_from: str | None = None,
 ) -> PlanInputs:
     """Stage 2: the object and hand models, the robot grasp type, the force cap and the task
     wrenches (read from the ``twc`` dataset, down-sampled to ``twc_samples`` with ``seed``).
@@ -353,7 +354,8 @@ def resolve_inputs(
         f_max = float((model.extra or {}).get("f_max", np.inf))
     wrenches = (
         load_task(
-            store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref, tool=object
+            store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref,
+            task_from=task_from,
         )  # fmt: skip
         if task
         else None
@@ -437,6 +439,8 @@ def motion_effort(
     effort_top: int = 10,
     twc_ref: str | None = None,
     tms_ref: str | None = None,
+    obj=None,
+    task_from: str | None = None,
 ) -> tuple[list[Evaluation], np.ndarray]:
     """Stage 6: the motion effort ``Q_e`` of the ``effort_top`` best grasps by coverage.
 
@@ -452,7 +456,8 @@ def motion_effort(
         return good, np.full(len(good), np.nan)
     by_cov = sorted(range(len(good)), key=lambda i: score_key(good[i]), reverse=True)
     top = [good[i] for i in by_cov[:effort_top]]
-    motion = load_task_motion(store, task, twc_ref=twc_ref, tms_ref=tms_ref)
+    motion = load_task_motion(store, task, obj, twc_ref=twc_ref, tms_ref=tms_ref,
+                              task_from=task_from)  # fmt: skip
     return top, _effort(top, motion, load_arm(arm))
 
 
@@ -492,6 +497,7 @@ def plan(
     task: str | None = None,
     grasp_type: str | None = "power",
     *,
+    task_from: str | None = None,
     planner: str = "thumb_refine",
     rank: str | None = None,
     top_n: int = 5,
@@ -528,7 +534,11 @@ def plan(
     hand : str
         ``barrett`` or ``shadow`` (``taskgrasp.models.hands.HANDS``).
     task : str, optional
-        A task of the ``twc`` dataset demonstrated with this object; enables coverage.
+        A task of the ``twc`` dataset demonstrated with this object, or ``wrench:<name|path>``,
+        a wrench specification of ``conf/task_wrench/`` built for any object; enables coverage.
+    task_from : str, optional
+        The library tool a ``twc`` task was demonstrated with, to map that task onto another
+        object explicitly (:func:`taskgrasp.tasks.mapping.map_task_wrenches`; never by name).
     grasp_type : str or None
         Robot type (``power``, ``power_sphere``, ``precision``, ``precision_sphere``,
         ``lateral_pinch``) or a human type mapped by Table 3; None = unconstrained.
@@ -617,6 +627,7 @@ def plan(
         seed=seed,
         twc_ref=twc_ref,
         grid=grid,
+        task_from=task_from,
     )
     ev = build_evaluator(inputs, planner, support=support, mu=mu, m=m)
     evals = search(
@@ -644,11 +655,14 @@ def plan(
         effort_top=effort_top,
         twc_ref=twc_ref,
         tms_ref=tms_ref,
+        obj=inputs.obj,
+        task_from=task_from,
     )
     grasps = planned_grasps(
         good, effort, inputs, task, rank=rank, top_n=top_n, weight=weight, threshold=threshold
     )
-    config = dict(object=object, hand=hand, task=task, grasp_type=grasp_type, planner=planner,
+    config = dict(object=object, hand=hand, task=task, task_from=task_from,
+                  grasp_type=grasp_type, planner=planner,
                   rank=rank, top_n=top_n, seed=seed, max_labels=max_labels,
                   both_directions=both_directions, budget=budget, arm=arm,
                   effort_top=effort_top, weight=weight, threshold=threshold,
