@@ -166,6 +166,10 @@ class ObjectModel:
         ``sha256:<hex>`` of the mesh file's bytes (imported objects).
     dataset_ref : str or None
         ``name@version`` of the stored object this model was loaded from (imported objects).
+    import_info : dict
+        How an imported object was read (JSON-able): ``format``, ``units``, ``scale``,
+        ``collision`` (``file_parts`` | ``coacd`` | ``vhacd`` | ``hull``), ``collision_params``,
+        ``hull_excess``; empty for library objects.
     """
 
     name: str
@@ -186,6 +190,7 @@ class ObjectModel:
     regions: dict = field(default_factory=dict, repr=False)
     mesh_digest: str | None = None
     dataset_ref: str | None = None
+    import_info: dict = field(default_factory=dict, repr=False)
 
     @property
     def volume(self) -> float:
