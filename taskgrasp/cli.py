@@ -22,8 +22,10 @@ from taskgrasp.data.errors import DatasetError, DatasetExistsError
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import DatasetRef
 from taskgrasp.data.store import DatasetStore
+from taskgrasp.models.objects.cli import add_objects_parser
 from taskgrasp.planning.cli import add_plan_parser
 from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
+from taskgrasp.sim import vhacd as _vhacd  # noqa: F401  (registers decompose="vhacd")
 from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
 
 #: Exit codes: 1 = a dataset failed verification or a run failed, 2 = a usage/input error.
@@ -440,6 +442,7 @@ def build_parser() -> argparse.ArgumentParser:
     ft.add_argument("--card", help="Markdown dataset card to store with the version")
     ft.set_defaults(func=cmd_import_ft)
 
+    add_objects_parser(commands)
     add_plan_parser(commands)
 
     run = commands.add_parser("run", help="run experiments/<EXPERIMENT>.py with Hydra overrides")

@@ -148,6 +148,59 @@ TMS = pa.schema(
 SCHEMAS["twc"] = TWC
 SCHEMAS["tms"] = TMS
 
+_VEC3 = pa.list_(pa.float64(), 3)
+_TRI = pa.list_(pa.int32(), 3)
+
+#: An imported object (issue #15), dataset ``object_<name>``: one row. The original file's
+#: bytes and sha256 (``extra_files``: the meshes a URDF references, by path relative to it),
+#: the units and the watertight surface and convex collision parts in the *file frame* after
+#: unit scaling (metres; a URDF's link frame), ``T_file_object`` (row-major 4 x 4, the object
+#: frame in the file frame), mass (kg), inertia (kg m^2, object frame, about the COM, row-major),
+#: where the mass came from, how the collision parts were made (``decomposition``:
+#: ``coacd`` | ``vhacd`` | ``hull`` | ``file_parts`` | ``given``, parameters as JSON) and
+#: ``mesh_digest`` (``sha256:<hex>`` of the file, or of the list of files for a URDF).
+IMPORTED_OBJECT = pa.schema(
+    [
+        pa.field("name", pa.string(), nullable=False),
+        pa.field("file_name", pa.string(), nullable=False),
+        pa.field("file_format", pa.string(), nullable=False),
+        pa.field("file_bytes", pa.binary(), nullable=False),
+        pa.field("file_sha256", pa.string(), nullable=False),
+        pa.field(
+            "extra_files",
+            pa.list_(
+                pa.struct(
+                    [
+                        pa.field("name", pa.string(), nullable=False),
+                        pa.field("bytes", pa.binary(), nullable=False),
+                        pa.field("sha256", pa.string(), nullable=False),
+                    ]
+                )
+            ),
+            nullable=False,
+        ),
+        pa.field("mesh_digest", pa.string(), nullable=False),
+        pa.field("original_path", pa.string(), nullable=False),
+        pa.field("units", pa.string(), nullable=False),
+        pa.field("surface_vertices", pa.list_(_VEC3), nullable=False),
+        pa.field("surface_faces", pa.list_(_TRI), nullable=False),
+        pa.field("part_vertices", pa.list_(pa.list_(_VEC3)), nullable=False),
+        pa.field("part_faces", pa.list_(pa.list_(_TRI)), nullable=False),
+        pa.field("T_file_object", pa.list_(pa.float64(), 16), nullable=False),
+        pa.field("mass", pa.float64(), nullable=False),
+        pa.field("inertia", pa.list_(pa.float64(), 9), nullable=False),
+        pa.field("mass_source", pa.string(), nullable=False),
+        pa.field("decomposition", pa.string(), nullable=False),
+        pa.field("decomposition_params", pa.string(), nullable=False),
+        pa.field("hull_excess", pa.float64(), nullable=False),
+        pa.field("import_info", pa.string(), nullable=False),
+        pa.field("licence", pa.string(), nullable=True),
+        pa.field("description", pa.string(), nullable=False),
+    ]
+)
+
+SCHEMAS["imported_object"] = IMPORTED_OBJECT
+
 #: Planned grasps (issue #8): one row per kept grasp of one plan, best first (``rank`` 0).
 #: Poses in the object frame (m, rad): ``T_object_wrist`` row-major 4 x 4; ``q_start``/``q``
 #: the hand's joint vectors (length = the hand's joints); thumb coordinates ``label`` (-1 for

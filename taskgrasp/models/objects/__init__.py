@@ -1,4 +1,4 @@
-"""Object models: the procedural library, mesh import, thumb-placement labels, datasets.
+"""Object models: the procedural library, mesh/URDF import, stored objects, labels, datasets.
 
 ``OBJECTS[name]()`` builds a library object (cached: the same :class:`ObjectModel` object is
 returned on later calls; treat it as read-only).
@@ -7,7 +7,6 @@ returned on later calls; treat it as read-only).
 from __future__ import annotations
 
 from collections.abc import Callable
-from functools import cache
 from typing import Any
 
 import numpy as np
@@ -15,8 +14,10 @@ import pyarrow as pa
 
 from taskgrasp.data.schemas import OBJECT_SET, THUMB_PLACEMENTS
 
+from .decompose import HULL_EXCESS_WARN, compare_decompositions, decompose, hull_excess
 from .labels import label_object
-from .library import BUILDERS, PRIMITIVES, TABLE4, TASK_TOOLS, build_object, category
+from .library import BUILDERS, PRIMITIVES, TABLE4, TASK_TOOLS, category, get_object
+from .mesh_import import ConvexHullWarning, MassValueError, import_object
 from .model import (
     MeshFormatError,
     MeshUnitsError,
@@ -27,30 +28,49 @@ from .model import (
     ZeroVolumeError,
     mass_properties,
 )
+from .stored import (
+    ObjectNameError,
+    UnknownObjectError,
+    load_stored_object,
+    resolve_object,
+    store_object,
+    stored_objects,
+)
+from .urdf_import import InertiaMismatchWarning, UrdfError, import_urdf
 
 __all__ = [
+    "HULL_EXCESS_WARN",
     "OBJECTS",
     "PRIMITIVES",
     "TABLE4",
     "TASK_TOOLS",
+    "ConvexHullWarning",
+    "InertiaMismatchWarning",
+    "MassValueError",
     "MeshFormatError",
     "MeshUnitsError",
     "NonManifoldError",
     "NotWatertightError",
     "ObjectModel",
     "ObjectModelError",
+    "ObjectNameError",
+    "UnknownObjectError",
+    "UrdfError",
     "ZeroVolumeError",
+    "compare_decompositions",
+    "decompose",
     "get_object",
+    "hull_excess",
+    "import_object",
+    "import_urdf",
+    "load_stored_object",
     "mass_properties",
     "object_set_table",
+    "resolve_object",
+    "store_object",
+    "stored_objects",
     "thumb_placements_table",
 ]
-
-
-@cache
-def get_object(name: str) -> ObjectModel:
-    """The library object ``name``, built once per process."""
-    return build_object(name)
 
 
 def _factory(name: str) -> Callable[[], ObjectModel]:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cache
 
 import numpy as np
 import trimesh
@@ -537,3 +538,9 @@ def build_object(name: str) -> ObjectModel:
         **kwargs,
     )
     return model
+
+
+@cache
+def get_object(name: str) -> ObjectModel:
+    """The library object ``name``, built once per process (treat it as read-only)."""
+    return build_object(name)
