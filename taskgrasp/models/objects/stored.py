@@ -135,8 +135,13 @@ def _design_parts(obj: ObjectModel) -> list[trimesh.Trimesh]:
     return parts
 
 
+def _jsonable(value):
+    """JSON stand-in for bytes (their sha256) and numpy scalars (float)."""
+    return _sha256(value) if isinstance(value, bytes) else float(value)
+
+
 def _json(value) -> str:
-    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=float)
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=_jsonable)
 
 
 def object_table(obj: ObjectModel, path: Path, data: bytes, extra: list[dict]) -> pa.Table:
