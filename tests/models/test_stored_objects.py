@@ -139,6 +139,8 @@ def test_resolve_library_stored_and_path(tmp_path, l_file, l_obj):
         resolve_object(store, "my_drill")
     with pytest.raises(MeshFormatError, match="no such file"):
         resolve_object(store, "scans/nothing.obj")
+    with pytest.raises(UnknownObjectError, match=r"no stored object 'gone'.*--name gone"):
+        load_stored_object(store, "gone")
 
 
 def test_urdf_round_trip_stores_its_mesh_files(tmp_path, l_file):

@@ -14,7 +14,7 @@ import pyarrow as pa
 
 from taskgrasp.data.schemas import OBJECT_SET, THUMB_PLACEMENTS
 
-from .decompose import HULL_EXCESS_WARN, compare_decompositions, decompose, hull_excess
+from .decompose import HULL_EXCESS_WARN, compare_decompositions, hull_excess
 from .labels import label_object
 from .library import BUILDERS, PRIMITIVES, TABLE4, TASK_TOOLS, category, get_object
 from .mesh_import import ConvexHullWarning, MassValueError, import_object
@@ -58,7 +58,6 @@ __all__ = [
     "UrdfError",
     "ZeroVolumeError",
     "compare_decompositions",
-    "decompose",
     "get_object",
     "hull_excess",
     "import_object",

@@ -33,6 +33,10 @@ DEFAULT_METHOD = "coacd"
 #: Default parameters per method: moderate quality at a few seconds for a scanned object.
 DEFAULT_PARAMS: dict[str, dict] = {
     "coacd": {
+        # the surfaces handed over are watertight 2-manifolds already (import checks it);
+        # CoACD's own remeshing (preprocess "auto"/"on", a 50^3 voxel manifold) measured
+        # 18x slower and looser on the hammer scan (129 s, 16 % excess vs 7 s, 1 %)
+        "preprocess_mode": "off",
         "threshold": 0.05,
         "max_convex_hull": 32,
         "preprocess_resolution": 50,

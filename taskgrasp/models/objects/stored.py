@@ -305,7 +305,15 @@ def load_stored_object(store: DatasetStore, ref: str) -> ObjectModel:
     ObjectModel
         With ``mesh_digest`` and ``dataset_ref`` (``object_<name>@<version>``) set.
     """
-    dref = store.resolve(_parse_ref(ref))
+    parsed = _parse_ref(ref)
+    if not store.versions(parsed.name):
+        name = parsed.name[len(PREFIX) :]
+        raise UnknownObjectError(
+            f"no stored object {name!r} in {store.uri} (stored: "
+            f"{', '.join(stored_objects(store)) or 'none'}); import it with: taskgrasp objects "
+            f"import PATH --name {name}"
+        )
+    dref = store.resolve(parsed)
     manifest = store.manifest(dref)
     if manifest.kind != KIND:
         raise UnknownObjectError(
