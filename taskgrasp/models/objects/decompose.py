@@ -15,6 +15,31 @@ Methods (a registry of callables, :data:`DECOMPOSERS`):
   Deterministic (no random draw).
 
 All meshes are in the caller's (design) frame, metres.
+
+Why CoACD (measured with :func:`compare_decompositions`, 3000 surface points; single-part
+surfaces of the shared ocrtoc scans and of library objects; wall times on 2 cores shared with
+other jobs, so compare within a row). ``ratio`` = V(union of parts) / V(mesh); ``out`` = max /
+95th-percentile distance of the parts' outer surface from the true mesh, mm:
+
+==================  =====  ==============================  ==============================
+mesh                hull   CoACD (defaults below)          V-HACD (pybullet, 200k voxels)
+                    exc.   s / parts / ratio / out         s / parts / ratio / out
+==================  =====  ==============================  ==============================
+scan power_drill    74 %   1.3 / 3 / 1.001 / 1.0, 0.05     1.5 / 3 / 1.143 / 2.9, 2.3
+scan scissors      109 %   8.5 / 16 / 1.007 / 1.2, 0.17    2.5 / 10 / 1.304 / 8.2, 3.6
+scan mug           184 %   128 / 32 / 1.210 / 6.2, 3.6     13 / 28 / 1.486 / 10.6, 3.8
+scan claw hammer   113 %   7.9 / 11 / 1.005 / 1.0, 0.22    1.8 / 5 / 1.232 / 5.6, 3.4
+library mug        328 %   24 / 32 / 1.068 / 1.9, 0.65     6.9 / 14 / 1.640 / 6.6, 3.5
+library banana      43 %   4.5 / 6 / 1.013 / 1.3, 0.54     1.2 / 2 / 1.246 / 6.9, 6.0
+library hammer     147 %   0.7 / 2 / 1.001 / 0.3, 0.10     0.7 / 2 / 1.138 / 1.7, 1.6
+library power_drill 95 %   3.9 / 7 / 1.000 / 0.2, 0.01     0.8 / 3 / 1.188 / 12.4, 6.7
+==================  =====  ==============================  ==============================
+
+CoACD follows the surface 3-10x closer on every mesh at a similar time, except hollow
+thin-walled objects (mugs), where it reaches the 32-part cap and takes 4-10x longer
+(``decompose="vhacd"`` is the faster, looser choice there). V-HACD's voxels grow every part
+by about half a voxel (13-30 % extra volume). The convex hull is 0.4-3.3x too big and its
+surface up to 57 mm off (scanned drill).
 """
 
 from __future__ import annotations
@@ -37,7 +62,7 @@ DEFAULT_PARAMS: dict[str, dict] = {
         # CoACD's own remeshing (preprocess "auto"/"on", a 50^3 voxel manifold) measured
         # 18x slower and looser on the hammer scan (129 s, 16 % excess vs 7 s, 1 %)
         "preprocess_mode": "off",
-        "threshold": 0.05,
+        "threshold": 0.02,
         "max_convex_hull": 32,
         "preprocess_resolution": 50,
         "resolution": 2000,
