@@ -27,6 +27,7 @@ from taskgrasp.models.objects import (
     load_stored_object,
     resolve_object,
     store_object,
+    stored,
     stored_objects,
 )
 from taskgrasp.models.objects.stored import KIND, object_table
@@ -127,12 +128,16 @@ def test_object_set_is_not_an_object_and_set_is_reserved(tmp_path, l_obj):
         store_object(store, import_object(l_obj.path, name="set"))
 
 
-def test_resolve_library_stored_and_path(tmp_path, l_file, l_obj):
+def test_resolve_library_stored_and_path(tmp_path, l_file, l_obj, monkeypatch):
     store = DatasetStore(tmp_path)
     assert resolve_object(store, "mug") is get_object("mug")
     obj = resolve_object(store, str(l_file), mass=0.05, licence="CC0-1.0")
     assert obj.dataset_ref == "object_l_part@1.0.0" and stored_objects(store) == ["l_part"]
     assert obj.mass == 0.05
+    # the same file and arguments again: found without importing (no decomposition run)
+    monkeypatch.setattr(stored, "import_file", lambda *a, **k: pytest.fail("imported again"))
+    assert resolve_object(store, str(l_file), mass=0.05, licence="CC0-1.0").mass == 0.05
+    monkeypatch.undo()
     again = resolve_object(store, "l_part@1.0.0")
     np.testing.assert_array_equal(again.mesh.vertices, obj.mesh.vertices)
     with pytest.raises(UnknownObjectError, match=r"library: banana, .*stored: l_part\. Import"):

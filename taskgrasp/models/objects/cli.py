@@ -54,7 +54,9 @@ def cmd_import(args) -> int:
         obj = import_file(args.path, **kwargs)
     store = _store(args)
     before = {str(v) for v in store.versions(f"object_{obj.name}")}
-    manifest = store_object(store, obj, args.path, code_commit=paths.code_commit())
+    manifest = store_object(
+        store, obj, args.path, code_commit=paths.code_commit(), import_args=kwargs
+    )
     state = "already stored as" if manifest.version in before else "stored as"
     info = obj.import_info
     print(

@@ -203,6 +203,7 @@ def store_object(
     *,
     code_commit: str = "unknown",
     card: str | None = None,
+    import_args: dict | None = None,
 ) -> Manifest:
     """Store an imported object as the next version of ``object_<obj.name>``.
 
@@ -217,6 +218,9 @@ def store_object(
         Recorded in the provenance.
     card : str, optional
         Markdown dataset card (default: a generated one).
+    import_args : dict, optional
+        The import's keyword arguments, recorded so :func:`resolve_object` can find this
+        version for the same file and arguments without importing again.
 
     Returns
     -------
@@ -259,6 +263,7 @@ def store_object(
             "decomposition_params": json.loads(row["decomposition_params"]),
             "mass": row["mass"],
             "mass_source": row["mass_source"],
+            "import_args": _json(import_args or {}),
         },
         code_commit=code_commit,
         licence=obj.licence,
@@ -407,6 +412,29 @@ def import_file(path: str | Path, **import_kwargs) -> ObjectModel:
     return import_object(path, **kwargs)
 
 
+def _stored_import(store: DatasetStore, path: Path, import_kwargs: dict) -> str | None:
+    """The stored version made from this very mesh file with these arguments, if any.
+
+    Mesh files only (a URDF's content includes the meshes it names: imported again, and
+    :func:`store_object` then finds the identical version).
+    """
+    if not path.is_file() or path.suffix.lower() == ".urdf":
+        return None
+    name = import_kwargs.get("name") or sanitize_name(path.stem)
+    if name in BUILDERS or not _NAME.match(name):
+        return None
+    digest, args = f"sha256:{_sha256(path.read_bytes())}", _json(import_kwargs)
+    for version in reversed(store.versions(dataset_name(name))):
+        manifest = store.manifest(DatasetRef(dataset_name(name), version))
+        config = manifest.provenance.config
+        if manifest.kind == KIND and (config.get("mesh_digest"), config.get("import_args")) == (
+            digest,
+            args,
+        ):
+            return f"{name}@{version}"
+    return None
+
+
 def resolve_object(store: DatasetStore, spec: str, **import_kwargs) -> ObjectModel:
     """The object a user names: library name, stored name[@version], or a mesh/URDF path.
 
@@ -422,8 +450,11 @@ def resolve_object(store: DatasetStore, spec: str, **import_kwargs) -> ObjectMod
     """
     spec = str(spec).strip()
     if looks_like_path(spec) or Path(spec).is_file():
+        known = _stored_import(store, Path(spec), import_kwargs)
+        if known is not None:
+            return load_stored_object(store, known)
         obj = import_file(spec, **import_kwargs)
-        manifest = store_object(store, obj, spec)
+        manifest = store_object(store, obj, spec, import_args=import_kwargs)
         return load_stored_object(store, manifest.ref)
     name, sep, _ = spec.partition("@")
     name = name[len(PREFIX) :] if name.startswith(PREFIX) and name != "object_set" else name
