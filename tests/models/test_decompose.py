@@ -156,3 +156,31 @@ def test_scanned_drill_parts_follow_the_true_surface(tmp_path):
     assert distance.max() < 1.5e-3 and np.percentile(distance, 95) < 2.5e-4
     hull = surface_deviation(outer_surface_points([obj.mesh.convex_hull], 4000, rng), obj.mesh)
     assert hull.max() > 0.03
+
+
+def test_pybullet_sees_the_slot_only_with_the_decomposition(u_file, tmp_path):
+    """A ray down the U's slot (design y from +0.1 to -0.1 at x = z = 0) hits the slot's
+    bottom (y = -0.01) on the decomposed parts, the hull's top face (y = +0.04) on the hull,
+    each about 1 mm early: pybullet's collision margin around convex shapes (measured
+    1.01 mm)."""
+    import pybullet
+
+    client = pybullet.connect(pybullet.DIRECT)
+    try:
+        for how, expected in (("auto", -0.01), ("hull", 0.04)):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ConvexHullWarning)
+                obj = import_object(u_file, decompose=how)
+            path = obj.export_parts_obj(tmp_path / f"u_{how}.obj")
+            shape = pybullet.createCollisionShape(
+                pybullet.GEOM_MESH, fileName=str(path), physicsClientId=client
+            )
+            body = pybullet.createMultiBody(0, shape, physicsClientId=client)
+            start, end = obj.to_object(np.array([[0, 0.1, 0], [0, -0.1, 0]]))
+            hit = pybullet.rayTest(start.tolist(), end.tolist(), physicsClientId=client)[0]
+            assert hit[0] == body
+            hit_design = obj.to_design(np.array([hit[3]]))[0]
+            assert 0 < hit_design[1] - expected < 1.5e-3
+            pybullet.removeBody(body, physicsClientId=client)
+    finally:
+        pybullet.disconnect(client)
