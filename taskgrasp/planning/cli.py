@@ -7,7 +7,9 @@
 Keys are the arguments of :func:`taskgrasp.planning.plan` plus ``out`` (folder of the renders,
 default ``outputs/plan/<object>_<hand>_<time>``), ``render`` (top grasps rendered, default 3)
 and ``save`` (publish a ``grasps`` dataset version, default true). A task may be given by a
-unique part of its name (``pour`` -> ``mug_lift_pour``).
+unique part of its name (``pour`` -> ``mug_lift_pour``). ``object`` may be a mesh or URDF file,
+imported on the way with ``name``, ``mass``, ``density``, ``units`` and ``decompose`` as in
+``taskgrasp objects import``.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ from pathlib import Path
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.hands import HANDS
+from taskgrasp.models.objects import resolve_object
+from taskgrasp.models.objects.stored import looks_like_path
 from taskgrasp.sim.render import plot_grasp, write_grasp_html
 
 from .dataset import save_grasps
@@ -28,6 +32,8 @@ from .plan import plan
 __all__ = ["add_plan_parser", "cmd_plan"]
 
 _EXTRA = {"out": None, "render": 3, "save": True}
+#: Keys of a mesh/URDF file imported on the fly (``object=path``), as ``taskgrasp objects import``.
+_IMPORT = ("name", "mass", "density", "units", "decompose")
 
 
 _SCALARS = {"bool": (bool,), "int": (int,), "float": (int, float), "str": (str,)}
@@ -52,7 +58,8 @@ def _check_type(key: str, value) -> None:
 def _parse(pairs: list[str]) -> dict:
     from omegaconf import OmegaConf
 
-    allowed = set(inspect.signature(plan).parameters) - {"store", "obj", "grid"} | set(_EXTRA)
+    allowed = (set(inspect.signature(plan).parameters) - {"store", "obj", "grid"} | set(_EXTRA)
+               | set(_IMPORT))  # fmt: skip
     out = {}
     for pair in pairs:
         if "=" not in pair:
@@ -69,7 +76,10 @@ def _parse(pairs: list[str]) -> dict:
 
 
 def _resolve_task(store, task: str) -> str:
-    """A task name from its exact name or a unique part of it (names from the twc dataset)."""
+    """A task name from its exact name or a unique part of it (names from the twc dataset);
+    a wrench specification ``wrench:<name|path>`` as it is."""
+    if task.startswith("wrench:"):
+        return task
     table, manifest = _table(store, "twc")
     names = sorted(set(table["task"].to_pylist()))
     if task in names:
@@ -89,6 +99,16 @@ def cmd_plan(args) -> int:
     kw = _parse(args.pairs)
     extra = {k: kw.pop(k, v) for k, v in _EXTRA.items()}
     store = DatasetStore(args.root)
+    import_args = {k: kw.pop(k) for k in _IMPORT if k in kw}
+    if import_args:
+        if not looks_like_path(str(kw["object"])):
+            raise ValueError(
+                f"plan: {', '.join(import_args)} apply to a mesh or URDF file imported on the way "
+                f"(object=path/to/mesh.obj); {kw['object']!r} is already a model (see "
+                "`taskgrasp objects show`)"
+            )
+        kw["obj"] = resolve_object(store, str(kw["object"]), **import_args)
+        kw["object"] = kw["obj"].name
     if kw.get("task"):
         kw["task"] = _resolve_task(store, str(kw["task"]))
     kw.setdefault("progress", True)

@@ -24,7 +24,7 @@ from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.kinematics.effort import grasp_motion_effort
 from taskgrasp.models.hands import HANDS
-from taskgrasp.models.objects import OBJECTS, get_object
+from taskgrasp.models.objects import OBJECTS, get_object, resolve_object
 from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
 
 from .annealing import anneal
@@ -530,7 +530,10 @@ def plan(
     Parameters
     ----------
     object : str
-        Object library name (``taskgrasp.models.objects.OBJECTS``).
+        A library object (``taskgrasp.models.objects.OBJECTS``), an imported object stored in
+        ``store`` (``taskgrasp objects import``; ``name`` or ``name@version``), or a mesh/URDF
+        file, imported with the defaults and stored on the way
+        (:func:`taskgrasp.models.objects.resolve_object`).
     hand : str
         ``barrett`` or ``shadow`` (``taskgrasp.models.hands.HANDS``).
     task : str, optional
@@ -602,6 +605,10 @@ def plan(
     :func:`motion_effort`, :func:`planned_grasps`, then the :class:`PlanResult`.
     """
     check_values(task, locals())
+    store = store if store is not None else DatasetStore(paths.datasets_root())
+    if obj is None and object not in OBJECTS:  # a stored object or a mesh/URDF file
+        obj = resolve_object(store, object)
+        object = obj.name
     rank = check_request(
         object,
         hand,
