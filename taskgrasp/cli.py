@@ -23,6 +23,7 @@ from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import DatasetRef
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.planning.cli import add_plan_parser
+from taskgrasp.planning.grasps_cli import add_grasps_parser
 from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
 from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
 
@@ -441,6 +442,7 @@ def build_parser() -> argparse.ArgumentParser:
     ft.set_defaults(func=cmd_import_ft)
 
     add_plan_parser(commands)
+    add_grasps_parser(commands)
 
     run = commands.add_parser("run", help="run experiments/<EXPERIMENT>.py with Hydra overrides")
     run.add_argument("experiment")

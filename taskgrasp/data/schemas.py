@@ -155,7 +155,8 @@ SCHEMAS["tms"] = TMS
 #: the object with inward unit normals. ``coverage`` is Q(G, k0) (NaN without a task),
 #: ``effort`` Q_e (NaN when not computed or unreachable). ``evaluation`` = the candidate's
 #: position in the plan's evaluation order, ``evaluations`` = the plan's whole budget.
-GRASPS = pa.schema(
+#: ``grasps`` 1.0.x: the object frame only (no file, digest or file frame recorded).
+GRASPS_1_0 = pa.schema(
     [
         pa.field("object", pa.string(), nullable=False),
         pa.field("hand", pa.string(), nullable=False),
@@ -187,4 +188,31 @@ GRASPS = pa.schema(
     ]
 )
 
+#: ``grasps`` 1.1.x: 1.0 plus what the grasps were planned on and the hand's joint names:
+#: ``object_ref`` (``library:<name>`` or the stored object's ``object_<name>@1.0.N``),
+#: ``mesh_digest`` (``sha256:<hex>`` of the mesh file, null for library objects), ``mesh_path``
+#: (the file, null for library objects), ``T_file_object`` (row-major 4 x 4, metres:
+#: ``p_file = T_file_object @ p_object``; the design frame of a library object) and
+#: ``joint_names`` (the order of ``q_start`` and ``q``).
+GRASPS = pa.schema(
+    list(GRASPS_1_0)
+    + [
+        pa.field("object_ref", pa.string(), nullable=False),
+        pa.field("mesh_digest", pa.string(), nullable=True),
+        pa.field("mesh_path", pa.string(), nullable=True),
+        pa.field("T_file_object", pa.list_(pa.float64(), 16), nullable=False),
+        pa.field("joint_names", pa.list_(pa.string()), nullable=False),
+    ]
+)
+
 SCHEMAS["grasps"] = GRASPS
+
+#: Schemas of older ``(kind, major, minor)`` versions that this taskgrasp still reads (a
+#: version is immutable, so it keeps the schema it was written with).
+SCHEMA_HISTORY: dict[tuple[str, int, int], pa.Schema] = {("grasps", 1, 0): GRASPS_1_0}
+
+
+def schema_for(kind: str, version) -> pa.Schema | None:
+    """The schema a version of ``kind`` must have: its ``(major, minor)`` entry of
+    :data:`SCHEMA_HISTORY`, else the current one of :data:`SCHEMAS` (None if unregistered)."""
+    return SCHEMA_HISTORY.get((kind, version.major, version.minor), SCHEMAS.get(kind))

@@ -38,7 +38,7 @@ from .errors import (
 )
 from .manifest import FileEntry, Manifest, Provenance, content_digest
 from .refs import DatasetRef, Version, check_name
-from .schemas import SCHEMAS
+from .schemas import SCHEMAS, schema_for
 
 #: Rows per Parquet file; a chunk folder holds at most FILES_PER_CHUNK files.
 ROWS_PER_FILE = 500_000
@@ -216,7 +216,8 @@ class DatasetStore:
         table : pyarrow.Table
             The rows; must match ``schema`` exactly.
         kind : str
-            The schema's key in :data:`taskgrasp.data.schemas.SCHEMAS`.
+            The schema's key in :data:`taskgrasp.data.schemas.SCHEMAS` (an older ``major.minor``
+            of a kind listed in ``SCHEMA_HISTORY`` takes its historic schema).
         provenance : Provenance
             How the rows were made; ``created_at`` is filled in when empty.
         card : str, optional
@@ -234,7 +235,7 @@ class DatasetStore:
         check_name(name)
         version = Version.parse(version) if isinstance(version, str) else version
         ref = f"{name}@{version}"
-        expected = schema if schema is not None else SCHEMAS.get(kind)
+        expected = schema if schema is not None else schema_for(kind, version)
         if expected is None:
             raise DatasetSchemaError(
                 f"{ref}: no schema is registered for kind {kind!r} (registered: "
@@ -351,7 +352,7 @@ class DatasetStore:
         return table
 
     def _check_manifest(self, manifest: Manifest, where: str) -> None:
-        registered = SCHEMAS.get(manifest.kind)
+        registered = schema_for(manifest.kind, manifest.version_obj)
         if registered is not None and not registered.equals(manifest.schema):
             raise DatasetSchemaError(
                 f"{where}: {manifest.ref} has schema ({manifest.schema}) but this taskgrasp's "

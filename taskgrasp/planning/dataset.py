@@ -1,8 +1,15 @@
 """The ``grasps`` dataset: a plan's top grasps as a versioned, checked table.
 
-Each :func:`save_grasps` publishes a new immutable version ``grasps@1.0.N`` (the next free
+Each :func:`save_grasps` publishes a new immutable version ``grasps@1.1.N`` (the next free
 patch; an existing version is never touched), source ``simulated`` (the grasps were closed and
-scored in simulation), with the plan's arguments as provenance config.
+scored in simulation), with the plan's arguments as provenance config. Each row records what
+the grasp was planned on: the object's reference (``library:<name>`` for a library object, the
+stored object's ``object_<name>@1.0.N`` for an imported one), the mesh file's sha256 digest
+and path, and ``T_file_object`` (``p_file = T_file_object @ p_object``), so a grasp can be put
+back in the mesh file's own frame (:mod:`taskgrasp.planning.export`).
+
+Versions ``grasps@1.0.N`` (written before 1.1) keep their schema
+(:data:`taskgrasp.data.schemas.GRASPS_1_0`) and still load; they record the object frame only.
 """
 
 from __future__ import annotations
@@ -14,15 +21,87 @@ from taskgrasp import paths
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import Version
 from taskgrasp.data.schemas import GRASPS
+from taskgrasp.models.hands import HANDS
+from taskgrasp.models.objects import OBJECTS, get_object
 
-__all__ = ["grasps_table", "save_grasps"]
+from .thumb import PlanningInputError
+
+__all__ = ["GRASPS_VERSION", "grasps_table", "object_identity", "save_grasps"]
+
+#: ``(major, minor)`` of the versions :func:`save_grasps` publishes.
+GRASPS_VERSION = (1, 1)
+#: Hand registry keys by model name.
+_HAND_KEYS = {"barrett_bh8_280": "barrett", "shadow_hand": "shadow", "parallel_jaw": "parallel_jaw"}
 
 
-def grasps_table(results) -> pa.Table:
-    """Rows of the ``grasps`` schema for one or more :class:`PlanResult`."""
+def object_identity(obj) -> dict:
+    """What a grasps row records about the object a plan used.
+
+    Parameters
+    ----------
+    obj : ObjectModel
+
+    Returns
+    -------
+    dict
+        ``object_ref`` (the stored object's ``dataset_ref``, else ``library:<name>`` for a
+        procedural library object, else ``file:<path>`` for an imported model not stored),
+        ``mesh_digest`` (None for library objects), ``mesh_path`` (None for library objects)
+        and ``T_file_object`` (16 floats, row-major; the design frame of a library object).
+    """
+    if obj.dataset_ref:
+        ref = obj.dataset_ref
+    elif obj.source == "imported":
+        ref = f"file:{obj.path}"
+    else:
+        ref = f"library:{obj.name}"
+    return dict(
+        object_ref=ref,
+        mesh_digest=obj.mesh_digest,
+        mesh_path=obj.path,
+        T_file_object=np.asarray(obj.T_design_object, float).ravel().tolist(),
+    )
+
+
+def _joint_names(hand_model_name: str, cache: dict) -> list[str]:
+    if hand_model_name not in cache:
+        key = _HAND_KEYS.get(hand_model_name)
+        if key is None:
+            raise PlanningInputError(f"hand model {hand_model_name!r} is unknown; hand models: "
+                                     f"{', '.join(_HAND_KEYS)}")  # fmt: skip
+        cache[hand_model_name] = list(HANDS[key]().joint_names)
+    return cache[hand_model_name]
+
+
+def _plan_object(result, obj):
+    """The ObjectModel a plan used: ``obj``, else ``result.obj``, else the library's."""
+    obj = obj if obj is not None else getattr(result, "obj", None)
+    if obj is not None:
+        return obj
+    imported = result.config.get("mesh_path") or result.config.get("mesh_digest")
+    if result.object in OBJECTS and not imported:  # never a library object for an imported one
+        return get_object(result.object)
+    what = "an imported mesh" if imported else "not a library object"
+    raise PlanningInputError(
+        f"grasps of {result.object!r}: {what}, so the grasps dataset cannot tell which mesh "
+        "they were planned on; pass obj=<the ObjectModel> to save_grasps"
+    )
+
+
+def grasps_table(results, objects=None) -> pa.Table:
+    """Rows of the ``grasps`` schema (1.1) for one or more :class:`PlanResult`.
+
+    ``objects`` (one ObjectModel per result, or None) as in :func:`save_grasps`.
+    """
+    objects = objects if objects is not None else [None] * len(results)
+    if len(objects) != len(results):
+        raise ValueError(f"{len(results)} plan results but {len(objects)} objects; give one "
+                         "ObjectModel per result")  # fmt: skip
     rows = {f.name: [] for f in GRASPS}
-    for r in results:
+    names: dict = {}
+    for r, obj in zip(results, objects, strict=True):
         k0 = r.task_wrenches.k0 if r.task_wrenches is not None else np.nan
+        identity = object_identity(_plan_object(r, obj))
         for g in r.grasps:
             m = g.meta
             c = g.contacts
@@ -37,18 +116,41 @@ def grasps_table(results) -> pa.Table:
                 force_closure=g.force_closure, palm_contact=g.palm_contact,
                 contact_points=c.points.tolist(), contact_normals=c.normals.tolist(),
                 contact_links=list(c.links), evaluation=g.evaluation,
-                evaluations=r.n_evaluations,
+                evaluations=r.n_evaluations, joint_names=_joint_names(g.hand, names),
+                **identity,
             )  # fmt: skip
             for k, v in values.items():
                 rows[k].append(v)
     return pa.Table.from_pydict(rows, schema=GRASPS)
 
 
-def save_grasps(store, results, *, name: str = "grasps", code_commit: str | None = None):
-    """Publish the grasps of ``results`` (PlanResult or list) as the next ``name@1.0.N``."""
-    results = results if isinstance(results, list | tuple) else [results]
-    versions = [v for v in store.versions(name) if (v.major, v.minor) == (1, 0)]
-    version = Version(1, 0, max(v.patch for v in versions) + 1) if versions else Version(1, 0, 0)
+def save_grasps(
+    store, results, *, obj=None, name: str = "grasps", code_commit: str | None = None
+):  # fmt: skip
+    """Publish the grasps of ``results`` (PlanResult or list) as the next ``name@1.1.N``.
+
+    Parameters
+    ----------
+    store : DatasetStore
+    results : PlanResult or list of PlanResult
+    obj : ObjectModel or list of ObjectModel, optional
+        The object each plan used (one per result). Default: the result's ``obj`` attribute
+        when it has one, else the library object of its name; an object that is neither
+        (an imported mesh) must be given.
+    name : str
+        Dataset name.
+    code_commit : str, optional
+        Recorded in the provenance (default: this checkout's commit).
+
+    Returns
+    -------
+    Manifest
+    """
+    results = list(results) if isinstance(results, list | tuple) else [results]
+    objects = None if obj is None else list(obj) if isinstance(obj, list | tuple) else [obj]
+    table = grasps_table(results, objects)
+    versions = [v for v in store.versions(name) if (v.major, v.minor) == GRASPS_VERSION]
+    patch = max(v.patch for v in versions) + 1 if versions else 0
     provenance = Provenance(
         generator="taskgrasp.planning.plan",
         source="simulated",
@@ -60,8 +162,8 @@ def save_grasps(store, results, *, name: str = "grasps", code_commit: str | None
     card = paths.project_root() / "datasets" / "grasps" / "README.md"
     return store.write(
         name,
-        version,
-        grasps_table(results),
+        Version(*GRASPS_VERSION, patch),
+        table,
         kind="grasps",
         provenance=provenance,
         card=card.read_text(encoding="utf-8") if card.is_file() else None,

@@ -74,9 +74,9 @@ def test_plan_returns_ranked_force_closure_grasps(sphere_plan):
 def test_grasps_dataset_round_trip_and_next_version(store, sphere_plan):
     m0 = save_grasps(store, sphere_plan)
     m1 = save_grasps(store, sphere_plan)
-    assert (str(m0.version), str(m1.version)) == ("1.0.0", "1.0.1")
+    assert (str(m0.version), str(m1.version)) == ("1.1.0", "1.1.1")
     assert m0.provenance.source == "simulated"
-    t = store.load("grasps@1.0.0")
+    t = store.load("grasps@1.1.0")
     g = sphere_plan.grasps[0]
     np.testing.assert_array_equal(
         np.asarray(t["T_object_wrist"][0].as_py()).reshape(4, 4), g.T_object_wrist
