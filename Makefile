@@ -54,6 +54,7 @@ reproduce: $(STAMP)
 	$(BIN)/taskgrasp run uncertainty
 	$(BIN)/taskgrasp run task_execution
 	$(BIN)/taskgrasp run lift_success
+	$(BIN)/taskgrasp run benchmark_objects
 	$(BIN)/python -m reports.build
 
 report: $(STAMP)

@@ -123,13 +123,52 @@ class MlflowSweepCallback(Callback):
         atexit.register(self._close, "FAILED")
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
-        self._close("FINISHED")
+        try:  # a summary that fails leaves the jobs' parent FINISHED (Hydra shows the error)
+            if self._parent is not None and OmegaConf.select(config, "sweep_summary") is not None:
+                sweep_summary(self._parent, config.sweep_summary)
+        finally:
+            self._close("FINISHED")
 
     def _close(self, status: str) -> None:
         if self._parent is not None:
             mlflow.MlflowClient().set_terminated(self._parent, status)
             os.environ.pop(PARENT_RUN_ENV, None)
             self._parent = None
+
+
+def sweep_summary(parent_id: str, spec) -> Any:
+    """Log the table of a sweep's children on its parent run and print it.
+
+    ``spec.params`` and ``spec.metrics`` name the columns (a child's param and metric values;
+    empty where a child has none). Written as ``tables/sweep_summary.csv`` and ``.md``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per child run, in start order.
+    """
+    import pandas as pd
+    from tabulate import tabulate
+
+    client = mlflow.MlflowClient()
+    parent = client.get_run(parent_id)
+    children = client.search_runs(
+        [parent.info.experiment_id], filter_string=f"tags.mlflow.parentRunId = '{parent_id}'"
+    )
+    rows = []
+    for child in sorted(children, key=lambda r: r.info.start_time):
+        row = {"run": child.info.run_name, "status": child.info.status}
+        row.update({p: child.data.params.get(p) for p in spec.params})
+        row.update({m: child.data.metrics.get(m) for m in spec.metrics})
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    buffer = io.StringIO()
+    table.to_csv(buffer, index=False)
+    client.log_text(parent_id, buffer.getvalue(), "tables/sweep_summary.csv")
+    markdown = tabulate(table, headers="keys", floatfmt=".3g", showindex=False, tablefmt="github")
+    client.log_text(parent_id, markdown + "\n", "tables/sweep_summary.md")
+    print(f"sweep summary ({len(rows)} runs, parent run {parent_id}):\n{markdown}")
+    return table
 
 
 class TrackedRun:

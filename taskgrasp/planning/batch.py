@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from taskgrasp.models.objects import get_object
 from taskgrasp.models.objects.labels import AXES, RegionSpec, ThumbLabels, sample_region
 from taskgrasp.models.objects.mesh_import import FORMATS, import_object
 from taskgrasp.models.objects.model import ObjectModel
@@ -39,6 +40,7 @@ from .thumb import PlanningInputError
 __all__ = [
     "file_digest",
     "import_mesh",
+    "library_meshes",
     "mesh_files",
     "plan_with_labels",
     "summary_row",
@@ -80,6 +82,25 @@ def mesh_files(folder: str | Path, names: list[str] | None = None) -> list[Path]
         raise PlanningInputError(f"objects folder {folder} has no {', '.join(missing)}; files: "
                                  f"{', '.join(sorted(by_stem))}")  # fmt: skip
     return [by_stem[n] for n in names]
+
+
+def library_meshes(names: list[str], folder: str | Path) -> dict[str, Path]:
+    """Write library objects' design-frame meshes as OBJ files (a stand-in for a folder of
+    scans on a machine without one: procedural shapes, not scans).
+
+    Returns
+    -------
+    dict
+        Object name -> the written file ``folder/<name>.obj``.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for name in names:
+        path = folder / f"{name}.obj"
+        get_object(name).design_mesh.export(path, file_type="obj")
+        out[name] = path
+    return out
 
 
 def file_digest(path: str | Path) -> str:

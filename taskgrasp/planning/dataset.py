@@ -18,6 +18,7 @@ import numpy as np
 import pyarrow as pa
 
 from taskgrasp import paths
+from taskgrasp.data.errors import DatasetExistsError
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import Version
 from taskgrasp.data.schemas import GRASPS
@@ -30,6 +31,8 @@ __all__ = ["GRASPS_VERSION", "grasps_table", "object_identity", "save_grasps"]
 
 #: ``(major, minor)`` of the versions :func:`save_grasps` publishes.
 GRASPS_VERSION = (1, 1)
+#: Tries of :func:`save_grasps` when another process published the same patch meanwhile.
+_ATTEMPTS = 5
 #: Hand registry keys by model name.
 _HAND_KEYS = {"barrett_bh8_280": "barrett", "shadow_hand": "shadow", "parallel_jaw": "parallel_jaw"}
 
@@ -149,8 +152,6 @@ def save_grasps(
     results = list(results) if isinstance(results, list | tuple) else [results]
     objects = None if obj is None else list(obj) if isinstance(obj, list | tuple) else [obj]
     table = grasps_table(results, objects)
-    versions = [v for v in store.versions(name) if (v.major, v.minor) == GRASPS_VERSION]
-    patch = max(v.patch for v in versions) + 1 if versions else 0
     provenance = Provenance(
         generator="taskgrasp.planning.plan",
         source="simulated",
@@ -160,11 +161,18 @@ def save_grasps(
         licence="MIT",
     )
     card = paths.project_root() / "datasets" / "grasps" / "README.md"
-    return store.write(
-        name,
-        Version(*GRASPS_VERSION, patch),
-        table,
-        kind="grasps",
-        provenance=provenance,
-        card=card.read_text(encoding="utf-8") if card.is_file() else None,
-    )
+    card_text = card.read_text(encoding="utf-8") if card.is_file() else None
+    for _ in range(_ATTEMPTS - 1):  # parallel plans (a sweep) may take the same patch
+        try:
+            return _write_next(store, name, table, provenance, card_text)
+        except DatasetExistsError:
+            continue
+    return _write_next(store, name, table, provenance, card_text)
+
+
+def _write_next(store, name, table, provenance, card_text):
+    """Publish ``table`` as the next free ``name@1.1.N``."""
+    versions = [v for v in store.versions(name) if (v.major, v.minor) == GRASPS_VERSION]
+    patch = max(v.patch for v in versions) + 1 if versions else 0
+    return store.write(name, Version(*GRASPS_VERSION, patch), table, kind="grasps",
+                       provenance=provenance, card=card_text)  # fmt: skip

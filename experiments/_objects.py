@@ -1,0 +1,152 @@
+"""Shared by ``plan_objects`` and ``benchmark_objects``: mesh folders, masses, one plan row.
+
+A *plan spec* is one ``{hand, grasp_type, planner}`` mapping of the config. The thumb planners
+get the object's automatic surface labels (:func:`taskgrasp.planning.batch.surface_labels`);
+any other planner (the parallel jaw's ``antipodal`` once it exists) goes through
+:func:`taskgrasp.planning.plan`, and a planner this taskgrasp does not have gives a row whose
+``status`` says so (never a score).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from omegaconf import OmegaConf
+
+from taskgrasp import paths
+from taskgrasp.models.objects import get_object
+from taskgrasp.planning import PlanningInputError, plan
+from taskgrasp.planning.batch import (
+    import_mesh,
+    library_meshes,
+    mesh_files,
+    plan_with_labels,
+    summary_row,
+    surface_labels,
+)
+
+#: Planners that take given thumb labels (the rest take none).
+THUMB_PLANNERS = ("thumb_refine", "thumb_grid")
+
+
+def project_path(text: str) -> Path:
+    """A path from the config: absolute as given, else relative to the project root."""
+    path = Path(str(text)).expanduser()
+    return path if path.is_absolute() else (paths.project_root() / path).resolve()
+
+
+def mesh_stems(folder: str) -> str:
+    """The mesh file stems of ``folder`` joined by commas (a Hydra sweep over the files)."""
+    return ",".join(p.stem for p in mesh_files(project_path(folder)))
+
+
+def register_resolvers() -> None:
+    """``${mesh_stems:<folder>}`` for ``hydra.sweeper.params``."""
+    if not OmegaConf.has_resolver("mesh_stems"):
+        OmegaConf.register_new_resolver("mesh_stems", mesh_stems)
+
+
+def object_files(folder, names, fallback, workdir) -> tuple[list[tuple[str, Path]], str]:
+    """The meshes to plan: ``names`` (None = all) of ``folder``, or, when the folder is absent
+    and ``fallback`` lists library objects, those exported to OBJ files under ``workdir``.
+
+    Returns
+    -------
+    files : list of (name, path)
+    source : str
+        ``scan`` (the folder's files) or ``library_export`` (procedural library shapes written
+        as OBJ: a stand-in, not scans).
+    """
+    folder = project_path(folder)
+    if folder.is_dir() or not fallback:
+        names = None if names is None else list(names)
+        return [(p.stem, p) for p in mesh_files(folder, names)], "scan"
+    written = library_meshes(list(fallback), Path(workdir) / "library_meshes")
+    return list(written.items()), "library_export"
+
+
+def mass_of(name: str, source: str, masses: dict) -> tuple[float | None, str]:
+    """The mass to import with (kg) and where it comes from.
+
+    A scan listed in ``masses`` takes that published mass; a library export takes the
+    library's own mass; anything else the importer's default density (None).
+    """
+    if source == "library_export":
+        return float(get_object(name).mass), "library object's mass"
+    if name in masses and masses[name] is not None:
+        return float(masses[name]), "published YCB mass (MODELS.md)"
+    return None, "default density x volume"
+
+
+def plan_spec(model, spec, labels, *, max_labels, seed, top_n=5):
+    """Plan one spec on ``model``.
+
+    Returns
+    -------
+    row : dict
+        ``hand``, ``grasp_type``, ``planner``, ``status`` (``ok`` or why nothing was planned)
+        and the numbers of :func:`~taskgrasp.planning.batch.summary_row` (NaN when not planned).
+    result : PlanResult or None
+    """
+    hand, grasp_type, planner = spec["hand"], spec.get("grasp_type"), spec["planner"]
+    row = {"hand": hand, "grasp_type": grasp_type or "-", "planner": planner}
+    t0 = time.perf_counter()
+    try:
+        if planner in THUMB_PLANNERS:
+            result = plan_with_labels(model, hand, grasp_type, labels, planner=planner,
+                                      max_labels=max_labels, seed=seed, top_n=top_n)  # fmt: skip
+        else:
+            result = plan(model.name, hand, None, grasp_type, planner=planner, obj=model,
+                          seed=seed, top_n=top_n)  # fmt: skip
+    except PlanningInputError as err:
+        nan = float("nan")
+        row.update(status=f"not planned: {err}", success=nan, epsilon=nan,
+                   force_closure_grasps=nan, evaluations=nan,
+                   seconds=time.perf_counter() - t0)  # fmt: skip
+        return row, None
+    return {**row, "status": "ok", **summary_row(result)}, result
+
+
+def import_row(name, path, source, *, masses, decompose, labels_n, seed, density=None):
+    """Import one file (and, with ``decompose``, again with the decomposition), label it.
+
+    Returns
+    -------
+    row : dict
+        ``object``, ``file``, ``digest``, ``source``, ``mass_kg``, ``mass_source``, ``parts``,
+        ``import_s`` (no decomposition), ``decompose``, ``decompose_parts``,
+        ``import_decompose_s`` (NaN without ``decompose``). ``density`` (kg/m^3) is used for
+        an object without a mass (None = the importer's default).
+    model : ObjectModel
+        The one planned on (the decomposed one when ``decompose`` is set).
+    labels : ThumbLabels
+        ``labels_n`` automatic surface labels (seeded by ``seed`` and the file's digest).
+    """
+    mass, mass_source = mass_of(name, source, masses)
+    if mass is not None:
+        density = None
+    elif density is not None:
+        mass_source = f"density {float(density):g} kg/m^3 x volume"
+    model, seconds = import_mesh(path, mass=mass, density=density, name=name)
+    row = {
+        "object": name,
+        "file": str(path),
+        "digest": model.mesh_digest,
+        "source": source,
+        "mass_kg": model.mass,
+        "mass_source": mass_source,
+        "parts": len(model.parts),
+        "import_s": seconds,
+        "decompose": decompose or "none",
+        "decompose_parts": float("nan"),
+        "import_decompose_s": float("nan"),
+    }
+    if decompose:
+        model, seconds = import_mesh(
+            path, mass=mass, density=density, name=name, decompose=decompose
+        )
+        row.update(decompose_parts=len(model.parts), import_decompose_s=seconds)
+    rng = np.random.default_rng([int(seed), int(model.mesh_digest[7:15], 16)])
+    return row, model, surface_labels(model, rng, labels_n)
