@@ -76,6 +76,7 @@ def main(cfg: DictConfig) -> None:
         table = pd.DataFrame(rows)
         run.log_table(table, "benchmark_objects")
         shown = table[SHOWN]
+        run.log_table(shown, "benchmark_objects_short")  # the report's table
         run.log_text(tabulate(shown, headers="keys", floatfmt=".3g", showindex=False,
                               tablefmt="github"), "tables/benchmark_objects.md")  # fmt: skip
         metrics = spec_metrics(table)

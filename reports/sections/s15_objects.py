@@ -28,7 +28,13 @@ SECTIONS: tuple[Section, ...] = (
             "Shadow (power and precision), under a minute per object and hand on 2 cores. "
             "Timings come from a shared machine and are noisy."
         ),
-        tables=(("tables/benchmark_objects.csv", "Per object and plan (simulated grasps)"),),
+        tables=(
+            (
+                "tables/benchmark_objects_short.csv",
+                "Per object and plan (simulated grasps; file, digest and mass source in the "
+                "run's tables/benchmark_objects.csv)",
+            ),
+        ),
         metrics=(
             ("objects", "objects"),
             ("import_s_mean", "import time per object, s (mean)"),
