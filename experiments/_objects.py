@@ -38,8 +38,15 @@ def project_path(text: str) -> Path:
 
 
 def mesh_stems(folder: str) -> str:
-    """The mesh file stems of ``folder`` joined by commas (a Hydra sweep over the files)."""
-    return ",".join(p.stem for p in mesh_files(project_path(folder)))
+    """The mesh file stems of ``folder`` joined by commas (a Hydra sweep over the files).
+
+    A missing or empty folder gives ``null`` (one job, which then names the problem in one
+    line instead of a traceback from inside Hydra's sweeper).
+    """
+    try:
+        return ",".join(p.stem for p in mesh_files(project_path(folder)))
+    except PlanningInputError:
+        return "null"
 
 
 def register_resolvers() -> None:

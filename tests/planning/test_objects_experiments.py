@@ -114,8 +114,11 @@ def test_plan_objects_sweeps_a_folder_one_child_per_file(experiment):
     assert len(experiment.store.versions("grasps")) == 2  # one published version per object
 
 
-def test_plan_objects_names_a_missing_folder_in_one_line(experiment):
-    proc = experiment("plan_objects", f"objects_dir={experiment.root}/nothing", check=False)
+@pytest.mark.parametrize("sweep", [(), ("--multirun",)], ids=["run", "multirun"])
+def test_plan_objects_names_a_missing_folder_in_one_line(experiment, sweep):
+    proc = experiment("plan_objects", *sweep, f"objects_dir={experiment.root}/nothing",
+                      check=False)  # fmt: skip
     assert proc.returncode == 1
     last = proc.stderr.strip().splitlines()[-1]
     assert last.startswith("taskgrasp: error: objects folder") and "does not exist" in last
+    assert "Traceback" not in proc.stderr
