@@ -116,27 +116,62 @@ def plan_spec(model, spec, labels, *, max_labels, seed, top_n=5):
     return {**row, "status": "ok", **summary_row(result)}, result
 
 
-def import_row(name, path, source, *, masses, decompose, labels_n, seed, density=None):
+def parts_volume_ratio(model) -> float:
+    """Summed volume of the collision parts over the surface's volume (1 = the parts fill the
+    surface exactly; a concave object's convex hull is above 1; overlapping parts count twice)."""
+    return float(sum(p.volume for p in model.parts) / model.volume)
+
+
+def single_part_file(path: Path, workdir) -> Path:
+    """Write the union surface of a (multi-part) mesh file as one single-part OBJ file in the
+    same frame, so the importer's decomposition applies to it (as to a visual scan)."""
+    model, _ = import_mesh(path)
+    out = Path(workdir) / "single_part" / f"{path.stem}.obj"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    model.design_mesh.export(out, file_type="obj")
+    return out
+
+
+def import_row(name, path, source, *, masses, decompose, labels_n, seed, density=None,
+               baseline=None):  # fmt: skip
     """Import one file (and, with ``decompose``, again with the decomposition), label it.
+
+    Parameters
+    ----------
+    name, path, source : str, Path, str
+        The object, its file and ``scan`` or ``library_export``.
+    masses : dict
+        Published masses by name (kg), see :func:`mass_of`.
+    decompose : str or None
+        ``import_object(decompose=...)`` of the planned model; None = one import with the
+        importer's default.
+    labels_n, seed : int
+        Automatic surface labels (seeded by ``seed`` and the file's digest).
+    density : float, optional
+        kg/m^3 of an object without a mass (None = the importer's default).
+    baseline : str, optional
+        ``decompose`` of the first, timed baseline import when ``decompose`` is set (e.g.
+        ``hull``: what the decomposition costs against the hull).
 
     Returns
     -------
     row : dict
         ``object``, ``file``, ``digest``, ``source``, ``mass_kg``, ``mass_source``, ``parts``,
-        ``import_s`` (no decomposition), ``decompose``, ``decompose_parts``,
-        ``import_decompose_s`` (NaN without ``decompose``). ``density`` (kg/m^3) is used for
-        an object without a mass (None = the importer's default).
+        ``parts_volume_ratio``, ``import_s`` (the baseline import), ``decompose``,
+        ``decompose_parts``, ``decompose_volume_ratio``, ``import_decompose_s`` (NaN without
+        ``decompose``).
     model : ObjectModel
         The one planned on (the decomposed one when ``decompose`` is set).
     labels : ThumbLabels
-        ``labels_n`` automatic surface labels (seeded by ``seed`` and the file's digest).
     """
     mass, mass_source = mass_of(name, source, masses)
     if mass is not None:
         density = None
     elif density is not None:
         mass_source = f"density {float(density):g} kg/m^3 x volume"
-    model, seconds = import_mesh(path, mass=mass, density=density, name=name)
+    kw = dict(mass=mass, density=density, name=name)
+    model, seconds = import_mesh(path, **kw, decompose=baseline if decompose else None)
+    nan = float("nan")
     row = {
         "object": name,
         "file": str(path),
@@ -145,15 +180,16 @@ def import_row(name, path, source, *, masses, decompose, labels_n, seed, density
         "mass_kg": model.mass,
         "mass_source": mass_source,
         "parts": len(model.parts),
+        "parts_volume_ratio": parts_volume_ratio(model),
         "import_s": seconds,
-        "decompose": decompose or "none",
-        "decompose_parts": float("nan"),
-        "import_decompose_s": float("nan"),
+        "decompose": decompose or "default",
+        "decompose_parts": nan,
+        "decompose_volume_ratio": nan,
+        "import_decompose_s": nan,
     }
     if decompose:
-        model, seconds = import_mesh(
-            path, mass=mass, density=density, name=name, decompose=decompose
-        )
-        row.update(decompose_parts=len(model.parts), import_decompose_s=seconds)
+        model, seconds = import_mesh(path, **kw, decompose=decompose)
+        row.update(decompose_parts=len(model.parts), import_decompose_s=seconds,
+                   decompose_volume_ratio=parts_volume_ratio(model))  # fmt: skip
     rng = np.random.default_rng([int(seed), int(model.mesh_digest[7:15], 16)])
     return row, model, surface_labels(model, rng, labels_n)

@@ -1,14 +1,18 @@
 """Benchmark on the user's own objects (issue #15): import, then plan every hand on every mesh.
 
     taskgrasp run benchmark_objects [full=true] [objects_dir=PATH] [decompose=METHOD]
+    taskgrasp run benchmark_objects single_part=true decompose=coacd   # decomposition vs hull
 
 For each mesh file of ``objects_dir`` (default: the shared OCRTOC scans beside the checkout;
 when that folder is absent, library objects exported to OBJ files, labelled
-``library_export``): the import time (and with ``decompose`` the import time with the convex
-decomposition), automatic thumb labels over the surface, then for every plan spec (hand, grasp
-type, planner) whether a force-closure grasp was found, its epsilon, the evaluations and the
-seconds. Masses: the published YCB masses of ``masses`` where listed, else the importer's
-default density. One table (CSV and Markdown artifacts, printed), metrics per spec.
+``library_export``): the import time (and with ``decompose`` the import time with that convex
+decomposition against a ``baseline`` import, by default the convex hull; ``single_part``
+first merges each file's parts into one surface, as a visual scan would come, so that the
+decomposition applies; parts_volume_ratio = the collision parts' volume over the surface's),
+automatic thumb labels over the surface, then for every plan spec (hand, grasp type, planner)
+whether a force-closure grasp was found, its epsilon, the evaluations and the seconds.
+Masses: the published YCB masses of ``masses`` where listed, else the importer's default
+density. One table (CSV and Markdown artifacts, printed), metrics per spec.
 Timings are wall times on a shared machine. SIMULATED grasps (the scans are imported data).
 """
 
@@ -19,12 +23,13 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 from tabulate import tabulate
 
-from experiments._objects import import_row, object_files, plan_spec
+from experiments._objects import import_row, object_files, plan_spec, single_part_file
 from experiments._tracking import tracked_run
 
 #: Columns of the printed table (the CSV has every column).
-SHOWN = ["object", "source", "mass_kg", "parts", "import_s", "decompose", "import_decompose_s",
-         "hand", "grasp_type", "planner", "success", "epsilon", "evaluations", "seconds",
+SHOWN = ["object", "source", "mass_kg", "parts", "parts_volume_ratio", "import_s", "decompose",
+         "decompose_parts", "decompose_volume_ratio", "import_decompose_s", "hand",
+         "grasp_type", "planner", "success", "epsilon", "evaluations", "seconds",
          "status"]  # fmt: skip
 
 
@@ -32,13 +37,15 @@ def benchmark_rows(cfg: DictConfig, workdir: str) -> tuple[list[dict], str]:
     """One row per (object, plan spec); the objects' source (``scan`` or ``library_export``)."""
     names = None if cfg.full or cfg.objects is None else list(cfg.objects)
     files, source = object_files(cfg.objects_dir, names, cfg.fallback_objects, workdir)
+    if cfg.single_part:
+        files = [(name, single_part_file(path, workdir)) for name, path in files]
     specs = OmegaConf.to_container(cfg.full_specs if cfg.full else cfg.specs)
     masses = OmegaConf.to_container(cfg.masses)
     rows = []
     for name, path in files:
         obj_row, model, labels = import_row(name, path, source, masses=masses,
                                             decompose=cfg.decompose, labels_n=cfg.labels,
-                                            seed=cfg.seed)  # fmt: skip
+                                            seed=cfg.seed, baseline=cfg.baseline)  # fmt: skip
         for spec in specs:
             row, _ = plan_spec(model, spec, labels, max_labels=cfg.max_labels, seed=cfg.seed,
                                top_n=cfg.top_n)  # fmt: skip

@@ -18,7 +18,11 @@ objects: [power_drill, scissors, mug]    # file stems of the default run; null =
 # when objects_dir is absent (a fresh machine): these library objects, exported to OBJ files
 # (procedural shapes, not scans; labelled library_export in the table)
 fallback_objects: [power_drill, mug, hammer]
-decompose: null          # a decomposition method of import_object(decompose=...); null = none
+decompose: null          # import_object(decompose=...) of the planned model; null = one import
+                         # with the importer's default
+baseline: hull           # with decompose: the baseline import's method (hull = the convex hull)
+single_part: false       # true: merge each file's parts into one surface first (a visual scan),
+                         # so the decomposition applies (multi-part files keep their parts)
 labels: 40               # automatic surface labels per object (seeded)
 max_labels: 4            # labels the planner uses (evenly spread)
 top_n: 5

@@ -51,6 +51,9 @@ def test_benchmark_objects_falls_back_to_library_meshes_and_is_reproducible(expe
         assert g["mass_kg"].iloc[0] == pytest.approx(get_object(name).mass, rel=1e-9)
         path = experiment.root.joinpath(g["file"].iloc[0])
         assert g["digest"].iloc[0] == _sha(path)  # the exported OBJ's bytes
+    # convex shapes: their one hull part holds exactly the surface's volume
+    np.testing.assert_allclose(table["parts_volume_ratio"], 1.0, rtol=1e-6)
+    assert (table["parts"] == 1).all() and table["import_decompose_s"].isna().all()
     planned = table[table["planner"] == "thumb_refine"]
     assert (planned["status"] == "ok").all() and planned["success"].all()
     assert (planned["epsilon"] > 0).all() and (planned["evaluations"] > 0).all()
