@@ -25,6 +25,8 @@ from tabulate import tabulate
 
 from experiments._objects import import_row, object_files, plan_spec, single_part_file
 from experiments._tracking import tracked_run
+from taskgrasp.models.objects.model import ObjectModelError
+from taskgrasp.planning import PlanningInputError
 
 #: Columns of the printed table (the CSV has every column).
 SHOWN = ["object", "source", "mass_kg", "parts", "parts_volume_ratio", "import_s", "decompose",
@@ -43,9 +45,16 @@ def benchmark_rows(cfg: DictConfig, workdir: str) -> tuple[list[dict], str]:
     masses = OmegaConf.to_container(cfg.masses)
     rows = []
     for name, path in files:
-        obj_row, model, labels = import_row(name, path, source, masses=masses,
-                                            decompose=cfg.decompose, labels_n=cfg.labels,
-                                            seed=cfg.seed, baseline=cfg.baseline)  # fmt: skip
+        try:
+            obj_row, model, labels = import_row(name, path, source, masses=masses,
+                                                decompose=cfg.decompose, labels_n=cfg.labels,
+                                                seed=cfg.seed, baseline=cfg.baseline)  # fmt: skip
+        except (ObjectModelError, PlanningInputError) as err:  # a row, not the end of the run
+            rows.append({"object": name, "file": str(path), "source": source, "hand": "-",
+                         "grasp_type": "-", "planner": "-",
+                         "status": f"not imported: {err}"})  # fmt: skip
+            print(f"{name}: {rows[-1]['status']}", flush=True)
+            continue
         for spec in specs:
             row, _ = plan_spec(model, spec, labels, max_labels=cfg.max_labels, seed=cfg.seed,
                                top_n=cfg.top_n)  # fmt: skip
@@ -68,7 +77,9 @@ def spec_metrics(table: pd.DataFrame) -> dict[str, float]:
         out[f"seconds_max_{key}"] = float(g["seconds"].max())
     out["objects"] = float(table["object"].nunique())
     out["import_s_mean"] = float(table.drop_duplicates("object")["import_s"].mean())
-    out["plans_not_available"] = float((table["status"] != "ok").sum())
+    imported = table["status"].str.startswith("not imported")
+    out["objects_not_imported"] = float(table.loc[imported, "object"].nunique())
+    out["plans_not_available"] = float(((table["status"] != "ok") & ~imported).sum())
     return out
 
 
@@ -82,7 +93,7 @@ def main(cfg: DictConfig) -> None:
         run.label_source("imported" if source == "scan" else "synthetic")
         table = pd.DataFrame(rows)
         run.log_table(table, "benchmark_objects")
-        shown = table[SHOWN]
+        shown = table.reindex(columns=SHOWN)
         run.log_table(shown, "benchmark_objects_short")  # the report's table
         run.log_text(tabulate(shown, headers="keys", floatfmt=".3g", showindex=False,
                               tablefmt="github"), "tables/benchmark_objects.md")  # fmt: skip
@@ -90,8 +101,8 @@ def main(cfg: DictConfig) -> None:
         run.log_metrics(metrics)
         with pd.option_context("display.width", 250, "display.max_columns", 30):
             print(shown.drop(columns="status").to_string(index=False, float_format="%.3g"))
-        for _, r in table[table["status"] != "ok"].drop_duplicates("planner").iterrows():
-            print(f"{r['hand']} / {r['planner']}: {r['status']}")
+        for _, r in table[table["status"] != "ok"].drop_duplicates("status").iterrows():
+            print(f"{r['object']} / {r['hand']} / {r['planner']}: {r['status']}")
         label = "scans" if source == "scan" else "library objects exported to OBJ (not scans)"
         print(f"{int(metrics['objects'])} {label}; SIMULATED grasps; wall times on a shared "
               "machine")  # fmt: skip
