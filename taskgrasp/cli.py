@@ -24,6 +24,7 @@ from taskgrasp.data.refs import DatasetRef
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.objects.cli import add_objects_parser
 from taskgrasp.planning.cli import add_plan_parser
+from taskgrasp.planning.grasps_cli import add_grasps_parser
 from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
 from taskgrasp.sim import vhacd as _vhacd  # noqa: F401  (registers decompose="vhacd")
 from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
@@ -444,6 +445,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_objects_parser(commands)
     add_plan_parser(commands)
+    add_grasps_parser(commands)
 
     run = commands.add_parser("run", help="run experiments/<EXPERIMENT>.py with Hydra overrides")
     run.add_argument("experiment")
