@@ -13,8 +13,9 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-from taskgrasp.data.schemas import OBJECT_SET, THUMB_PLACEMENTS
+from taskgrasp.data.schemas import OBJECT_SET
 
+from .label_datasets import labels_table
 from .labels import label_object
 from .library import BUILDERS, PRIMITIVES, TABLE4, TASK_TOOLS, build_object, category
 from .model import (
@@ -98,23 +99,4 @@ def object_set_table(params: dict[str, Any], rng: np.random.Generator) -> pa.Tab
 
 def thumb_placements_table(params: dict[str, Any], rng: np.random.Generator) -> pa.Table:
     """Rows of the ``thumb_placements`` dataset: labels of each object, drawn from ``rng``."""
-    objects, ids, pos, nor, dirs, axes, regions, sources = ([] for _ in range(8))
-    for name in _names(params):
-        labels = label_object(get_object(name), rng)
-        objects += [name] * len(labels)
-        ids += list(range(len(labels)))
-        pos.append(labels.positions), nor.append(labels.normals), dirs.append(labels.directions)
-        axes += labels.axes.tolist()
-        regions += labels.regions.tolist()
-        sources += labels.sources.tolist()
-    columns = {
-        "object": objects,
-        "label_id": pa.array(ids, pa.int32()),
-        "position": _vec(np.vstack(pos), 3),
-        "normal": _vec(np.vstack(nor), 3),
-        "direction": _vec(np.vstack(dirs), 3),
-        "axis": axes,
-        "region": regions,
-        "source": sources,
-    }
-    return pa.Table.from_pydict(columns, schema=THUMB_PLACEMENTS)
+    return labels_table([label_object(get_object(name), rng) for name in _names(params)])

@@ -21,6 +21,7 @@ across by shape matching (:func:`taskgrasp.models.objects.label_transfer.transfe
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -364,10 +365,12 @@ def check_labels_on_surface(model: ObjectModel, labels: ThumbLabels, tol: float 
         return
     dist = surface_distances(model, labels.positions)
     off = int((dist > tol).sum())
+    where = model.dataset_ref or (os.path.basename(model.path) if model.path else None)
+    surface = f"{model.name}'s surface" + (f" ({where})" if where else "")
     if off:
         raise LabelsMismatchError(
             f"labels of {labels.object} are {1e3 * np.median(dist):.1f} mm (median; max "
             f"{1e3 * dist.max():.1f} mm, {off} of {len(dist)} beyond {1e3 * tol:g} mm) off "
-            f"{model.name}'s surface: they belong to another object; use labels=auto or "
+            f"{surface}: they belong to another object; use labels=auto or "
             "transfer:<object>"
         )

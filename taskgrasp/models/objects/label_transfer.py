@@ -1,0 +1,415 @@
+"""Transfer thumb labels from a labelled object to a new one by shape matching.
+
+The dissertation's future work (chapter 7): a novel object takes the labels of the most similar
+labelled object. Here (issue #15, part 3b):
+
+1. **Registration** (:func:`register`): a similarity ``p_target = s R p_source + t`` between the
+   two object frames. Both meshes are already in their principal-axes frames (COM at the
+   origin, axes by increasing moment, :mod:`.model`), so the rotation is close to one of the 4
+   proper axis-sign flips; when two principal moments of an object are within
+   :data:`MOMENT_TIE` of each other those axes may come out swapped, and the flips of the swap
+   are tried as well. The scale starts at the geometric mean of the extents' ratios. Each start
+   is refined by ICP and the lowest residual wins.
+2. **ICP** (:func:`icp`): our own, over surface samples with scipy's ``cKDTree``, because the
+   fit must be *symmetric*: ``trimesh.registration.icp`` matches source points to the target
+   only, and with a free scale a one-sided fit can shrink the source onto part of the target
+   (every source point finds a close target point while half of the target is left uncovered).
+   Here each iteration pairs every source sample with its nearest target sample *and* every
+   target sample with its nearest source sample, and solves the similarity in closed form
+   (Umeyama 1991). The residual is the RMS of the paired distances in the target frame (m).
+3. **Carrying the labels** (:func:`transfer_labels`): each label position is mapped by the
+   similarity; its distance to the target's triangle surface (exact closest point, before any
+   projection) is measured, and labels farther than ``tol`` (2 mm) are rejected. The rest are
+   projected to the closest target surface point and take the target face's outward normal
+   there; the direction is rotated by ``R``, snapped to the nearest target object axis, and the
+   label is dropped when that axis is no longer admissible (``|axis . n| > MAX_NORMAL_COS``).
+   Region names are kept; the source is ``transferred``.
+
+:func:`best_match` ranks candidate objects by their coarse registration residual.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+from scipy.spatial import cKDTree
+
+from .labels import AXES, MAX_NORMAL_COS, ThumbLabels, sample_faces
+from .model import ObjectModel
+
+__all__ = [
+    "MOMENT_TIE",
+    "LabelTransfer",
+    "Registration",
+    "best_match",
+    "icp",
+    "initial_rotations",
+    "register",
+    "similarity",
+    "transfer_labels",
+]
+
+#: Relative difference of two principal moments below which their axes may swap.
+MOMENT_TIE = 0.2
+_FLIPS = [np.diag(s) for s in ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))]
+
+
+@dataclass(frozen=True)
+class Registration:
+    """A similarity from a source object frame to a target object frame.
+
+    Attributes
+    ----------
+    T_target_source : (4, 4) float array
+        ``[[s R, t], [0, 1]]``: ``p_target = s R p_source + t`` (m).
+    scale : float
+        ``s``.
+    rotation : (3, 3) float array
+        ``R`` (proper rotation).
+    rms : float
+        Symmetric RMS distance of paired surface samples after the fit, m (target frame).
+    inlier_fraction : float
+        Fraction of the paired distances below the tolerance it was asked with.
+    start : int
+        Index of the winning start of :func:`initial_rotations`.
+    iterations : int
+    """
+
+    T_target_source: np.ndarray
+    scale: float
+    rotation: np.ndarray
+    rms: float
+    inlier_fraction: float
+    start: int
+    iterations: int
+
+
+@dataclass(frozen=True)
+class LabelTransfer:
+    """Labels carried from a source object to a target, with how well the shapes matched.
+
+    Attributes
+    ----------
+    labels : ThumbLabels
+        On the target (object frame), region names from the source, source ``transferred``.
+    source : str
+        The source object's name.
+    registration : Registration
+    distances : (n_source,) float array
+        Distance of each mapped source label to the target surface before projection, m.
+    n_source : int
+        Labels offered.
+    n_rejected_distance : int
+        Dropped because their mapped point is more than ``tol`` off the target surface.
+    n_rejected_direction : int
+        Dropped because the snapped direction is not admissible at the target normal.
+    tol : float
+        m.
+    """
+
+    labels: ThumbLabels
+    source: str
+    registration: Registration
+    distances: np.ndarray
+    n_source: int
+    n_rejected_distance: int
+    n_rejected_direction: int
+    tol: float
+
+    @property
+    def T_target_source(self) -> np.ndarray:
+        """(4, 4) similarity of the registration."""
+        return self.registration.T_target_source
+
+    @property
+    def scale(self) -> float:
+        return self.registration.scale
+
+    @property
+    def rms(self) -> float:
+        """Registration residual, m."""
+        return self.registration.rms
+
+    @property
+    def n_rejected(self) -> int:
+        return self.n_rejected_distance + self.n_rejected_direction
+
+
+def similarity(x: np.ndarray, y: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """Least-squares similarity ``y ~ s R x + t`` of paired points (Umeyama 1991).
+
+    Parameters
+    ----------
+    x, y : (n, 3) float arrays, paired
+
+    Returns
+    -------
+    s : float, R : (3, 3) proper rotation, t : (3,)
+    """
+    mx, my = x.mean(axis=0), y.mean(axis=0)
+    xc, yc = x - mx, y - my
+    u, sig, vt = np.linalg.svd(yc.T @ xc / len(x))
+    d = np.ones(3)
+    if np.linalg.det(u) * np.linalg.det(vt) < 0:
+        d[2] = -1
+    rot = u @ np.diag(d) @ vt
+    var_x = (xc**2).sum() / len(x)
+    s = float((sig * d).sum() / var_x)
+    return s, rot, my - s * rot @ mx
+
+
+def initial_rotations(target: ObjectModel, source: ObjectModel) -> list[np.ndarray]:
+    """Starting rotations source -> target: the 4 proper sign flips of the principal axes, and
+    their products with a swap of two axes whose principal moments tie (:data:`MOMENT_TIE`) in
+    either object. Returns a list of (3, 3) proper rotations, the identity first."""
+    starts = list(_FLIPS)
+    for i, j in ((0, 1), (1, 2), (0, 2)):
+        tie = False
+        for obj in (target, source):
+            mi, mj = np.diag(obj.inertia)[[i, j]]
+            tie |= abs(mi - mj) <= MOMENT_TIE * max(mi, mj)
+        if tie:
+            swap = np.eye(3)[[j if k == i else i if k == j else k for k in range(3)]]
+            swap[3 - i - j] *= -1  # keep det = +1
+            starts += [f @ swap for f in _FLIPS]
+    return starts
+
+
+def _samples(obj: ObjectModel, n: int, rng: np.random.Generator) -> np.ndarray:
+    points, _ = sample_faces(obj.mesh, np.arange(len(obj.mesh.faces)), n, rng)
+    return points
+
+
+def icp(
+    x: np.ndarray,
+    y: np.ndarray,
+    s: float,
+    rot: np.ndarray,
+    t: np.ndarray,
+    *,
+    dense_x: np.ndarray | None = None,
+    dense_y: np.ndarray | None = None,
+    trees: tuple[cKDTree, cKDTree] | None = None,
+    iterations: int = 60,
+    rtol: float = 1e-4,
+):
+    """Symmetric similarity ICP of point sets ``x`` (source) onto ``y`` (target).
+
+    Each of ``x`` is paired with its nearest point of ``dense_y`` and each of ``y`` with its
+    nearest point of ``dense_x`` (mapped by the current similarity).
+
+    Parameters
+    ----------
+    x : (n, 3) source surface samples; y : (m, 3) target surface samples (m)
+    s, rot, t : starting similarity
+    dense_x, dense_y : (N, 3), (M, 3) float arrays, optional
+        Denser samples of the same surfaces to pair with (default ``x`` and ``y``).
+    trees : (cKDTree, cKDTree), optional
+        Trees of ``dense_x`` and ``dense_y`` (built when not given).
+    iterations : int
+        At most this many updates.
+    rtol : float
+        Stop when the RMS improves by less than this fraction of itself.
+
+    Returns
+    -------
+    s, rot, t, rms (m), distances (n + m,) m, iterations used
+    """
+    dense_x = x if dense_x is None else dense_x
+    dense_y = y if dense_y is None else dense_y
+    tree_x, tree_y = trees if trees is not None else (cKDTree(dense_x), cKDTree(dense_y))
+    last = np.inf
+    for k in range(iterations + 1):
+        _, j = tree_y.query(s * x @ rot.T + t)  # source -> target
+        _, i = tree_x.query((y - t) @ rot / s)  # target -> source, in the source frame
+        src = np.vstack([x, dense_x[i]])
+        dst = np.vstack([dense_y[j], y])
+        dist = np.linalg.norm(s * src @ rot.T + t - dst, axis=1)
+        rms = float(np.sqrt(np.mean(dist**2)))
+        if k == iterations or last - rms < rtol * rms:
+            return s, rot, t, rms, dist, k
+        last = rms
+        s, rot, t = similarity(src, dst)
+    raise AssertionError("unreachable")
+
+
+def register(
+    target: ObjectModel,
+    source: ObjectModel,
+    *,
+    n_points: int = 1500,
+    tree_points: int = 6000,
+    coarse: tuple[int, int] = (300, 1500),
+    refine: int = 2,
+    rng: np.random.Generator | None = None,
+    tol: float = 0.002,
+) -> Registration:
+    """Best similarity source -> target over the starts of :func:`initial_rotations`.
+
+    Every start runs ICP on a coarse sample; the ``refine`` best coarse fits run again on the
+    fine sample, and the lowest fine residual wins.
+
+    Parameters
+    ----------
+    target, source : ObjectModel
+    n_points : int
+        Fine stage: surface samples per object that are paired each iteration.
+    tree_points : int
+        Fine stage: surface samples per object they are paired with (their spacing bounds how
+        well a pair can agree; the paired points are the first ``n_points`` of them).
+    coarse : (int, int)
+        ``(n_points, tree_points)`` of the coarse stage.
+    refine : int
+        Coarse fits refined; 0 returns the best coarse fit (what :func:`best_match` uses).
+    rng : numpy.random.Generator, optional
+        Draws the samples; default ``default_rng(0)`` so the same objects register the same.
+    tol : float
+        Distance that counts as an inlier in :attr:`Registration.inlier_fraction`, m.
+
+    Returns
+    -------
+    Registration
+    """
+    rng = np.random.default_rng(0) if rng is None else rng
+    n_dense = max(tree_points, n_points, *coarse) if refine else max(coarse)
+    ys, xs = _samples(target, n_dense, rng), _samples(source, n_dense, rng)
+    s0 = float(np.exp(np.mean(np.log(target.dimensions / source.dimensions))))
+    stages = [(coarse, list(enumerate(initial_rotations(target, source))), 30, 1e-3)]
+    fits: list[Registration] = []
+    for (n_pair, n_tree), starts, iterations, rtol in stages:
+        n_tree = max(n_tree, n_pair)
+        dense_x, dense_y = xs[:n_tree], ys[:n_tree]
+        trees = (cKDTree(dense_x), cKDTree(dense_y))
+        fits = []
+        for k, start in starts:
+            s, rot, t = (s0, start, np.zeros(3)) if isinstance(start, np.ndarray) else start
+            s, rot, t, rms, dist, it = icp(
+                xs[:n_pair],
+                ys[:n_pair],
+                s,
+                rot,
+                t,
+                dense_x=dense_x,
+                dense_y=dense_y,
+                trees=trees,
+                iterations=iterations,
+                rtol=rtol,
+            )
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = s * rot, t
+            fits.append(Registration(T, s, rot, rms, float(np.mean(dist <= tol)), k, it))
+        fits.sort(key=lambda f: f.rms)
+        if refine and len(stages) == 1:
+            best = [(f.start, (f.scale, f.rotation, f.T_target_source[:3, 3])) for f in fits]
+            stages.append(((n_points, tree_points), best[:refine], 60, 1e-4))
+    return fits[0]
+
+
+def best_match(
+    target: ObjectModel,
+    candidates: dict[str, ObjectModel],
+    *,
+    n_points: int = 300,
+    tree_points: int = 1500,
+    rng: np.random.Generator | None = None,
+) -> list[tuple[str, float]]:
+    """Candidates ranked by coarse registration residual onto ``target`` (best first).
+
+    Parameters
+    ----------
+    target : ObjectModel
+    candidates : dict name -> ObjectModel
+        E.g. the labelled library objects.
+    n_points, tree_points : int
+        Coarse sample counts (see :func:`register`).
+    rng : numpy.random.Generator, optional
+        Default ``default_rng(0)``; each candidate gets its own child generator.
+
+    Returns
+    -------
+    list of (name, rms in m)
+    """
+    if not candidates:
+        raise ValueError(f"best_match for {target.name}: no candidate objects given")
+    rng = np.random.default_rng(0) if rng is None else rng
+    seeds = rng.spawn(len(candidates))
+    scores = [
+        (name, register(target, obj, coarse=(n_points, tree_points), refine=0, rng=g).rms)
+        for (name, obj), g in zip(candidates.items(), seeds, strict=True)
+    ]
+    return sorted(scores, key=lambda item: (item[1], item[0]))
+
+
+def transfer_labels(
+    target: ObjectModel,
+    source: ObjectModel,
+    source_labels: ThumbLabels,
+    *,
+    tol: float = 0.002,
+    registration: Registration | None = None,
+    rng: np.random.Generator | None = None,
+) -> LabelTransfer:
+    """Carry ``source_labels`` onto ``target`` through a shape registration (module docstring).
+
+    Parameters
+    ----------
+    target : ObjectModel
+        The new object.
+    source : ObjectModel
+        The labelled object (``source_labels`` are in its object frame).
+    source_labels : ThumbLabels
+    tol : float
+        Largest distance (m) of a mapped label to the target surface, measured before
+        projection, for the label to be kept.
+    registration : Registration, optional
+        Use this instead of :func:`register` (e.g. a known transform).
+    rng : numpy.random.Generator, optional
+        Passed to :func:`register`.
+
+    Returns
+    -------
+    LabelTransfer
+
+    Raises
+    ------
+    ValueError
+        If the labels are not ``source``'s, or ``tol`` is not positive.
+    """
+    if source_labels.object != source.name:
+        raise ValueError(
+            f"transfer_labels: the labels are of {source_labels.object!r}, the source object is "
+            f"{source.name!r}; pass the source object's own labels"
+        )
+    if not tol > 0:
+        raise ValueError(f"transfer_labels: tol={tol!r}; expected a distance > 0 in metres")
+    reg = registration or register(target, source, rng=rng, tol=tol)
+    T = reg.T_target_source
+    mapped = source_labels.positions @ T[:3, :3].T + T[:3, 3]
+    closest, dist, tri = trimesh.proximity.closest_point(target.mesh, mapped)
+    near = dist <= tol
+    normals = target.mesh.face_normals[tri]
+    turned = source_labels.directions @ reg.rotation.T
+    names = np.array([("+x", "+y", "+z")[int(np.argmax(np.abs(d)))] for d in turned])
+    cosines = np.abs(np.einsum("ij,ij->i", normals, np.array([AXES[a] for a in names])))
+    keep = near & (cosines <= MAX_NORMAL_COS)
+    labels = ThumbLabels(
+        object=target.name,
+        positions=closest[keep],
+        normals=normals[keep],
+        directions=np.array([AXES[a] for a in names[keep]]).reshape(-1, 3),
+        axes=names[keep],
+        regions=np.asarray(source_labels.regions)[keep],
+        sources=np.array(["transferred"] * int(keep.sum())),
+    )
+    return LabelTransfer(
+        labels=labels,
+        source=source.name,
+        registration=reg,
+        distances=np.asarray(dist),
+        n_source=len(source_labels),
+        n_rejected_distance=int((~near).sum()),
+        n_rejected_direction=int((near & ~keep).sum()),
+        tol=tol,
+    )
