@@ -396,11 +396,13 @@ def auto_labels(
 
     pick = cheap[farthest_points(points[cheap], n, shallow)]
     if len(pick) == 0:
+        fits = int((clearance >= pad_radius - max_penetration).sum())
         raise ValueError(
             f"auto_labels on {obj.name}: none of {n_candidates} surface points is graspable "
-            f"({len(cheap)} where a pad of {1e3 * pad_radius:g} mm fits with an admissible "
-            f"axis, none of them within {1e3 * max_depth:g} mm of the outside of the convex "
-            "hull); try a smaller pad_radius or a larger max_depth"
+            f"(a pad of {1e3 * pad_radius:g} mm fits at {fits}, an axis of {list(prefer)} is "
+            f"admissible at {int((first != '').sum())}, both at {len(cheap)}, and none of those "
+            f"is within {1e3 * max_depth:g} mm of the outside of the convex hull); try a "
+            "smaller pad_radius, a larger max_depth or more axes in prefer"
         )
     pos, nor = points[pick], normals[pick]
     if axes == "first":

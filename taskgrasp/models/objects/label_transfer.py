@@ -6,7 +6,7 @@ labelled object. Here (issue #15, part 3b):
 1. **Registration** (:func:`register`): a similarity ``p_target = s R p_source + t`` between the
    two object frames. Both meshes are already in their principal-axes frames (COM at the
    origin, axes by increasing moment, :mod:`.model`), so the rotation is close to one of the 4
-   proper axis-sign flips; when two principal moments of an object are within
+   proper axis-sign flips; when two principal second moments of mass of an object are within
    :data:`MOMENT_TIE` of each other those axes may come out swapped, and the flips of the swap
    are tried as well. The scale starts at the geometric mean of the extents' ratios. Each start
    is refined by ICP and the lowest residual wins.
@@ -51,7 +51,7 @@ __all__ = [
     "transfer_labels",
 ]
 
-#: Relative difference of two principal moments below which their axes may swap.
+#: Relative difference of two principal second moments of mass below which their axes may swap.
 MOMENT_TIE = 0.2
 _FLIPS = [np.diag(s) for s in ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))]
 
@@ -99,6 +99,8 @@ class LabelTransfer:
     registration : Registration
     distances : (n_source,) float array
         Distance of each mapped source label to the target surface before projection, m.
+    source_index : (n,) int array
+        For each transferred label, the index of the source label it came from.
     n_source : int
         Labels offered.
     n_rejected_distance : int
@@ -113,6 +115,7 @@ class LabelTransfer:
     source: str
     registration: Registration
     distances: np.ndarray
+    source_index: np.ndarray
     n_source: int
     n_rejected_distance: int
     n_rejected_direction: int
@@ -160,15 +163,26 @@ def similarity(x: np.ndarray, y: np.ndarray) -> tuple[float, np.ndarray, np.ndar
     return s, rot, my - s * rot @ mx
 
 
+def _spread(obj: ObjectModel) -> np.ndarray:
+    """Second moments of the mass along the object axes, ``int x_i^2 dm`` (kg m^2), (3,).
+
+    From the principal inertia ``I_i = C_j + C_k``: ``C_i = (I_x + I_y + I_z) / 2 - I_i``. Axes
+    are ambiguous when these tie, not when the moments of inertia do (an elongated object has
+    ``I_y ~ I_z`` whatever its cross-section, both dominated by its length).
+    """
+    moments = np.diag(obj.inertia)
+    return moments.sum() / 2 - moments
+
+
 def initial_rotations(target: ObjectModel, source: ObjectModel) -> list[np.ndarray]:
     """Starting rotations source -> target: the 4 proper sign flips of the principal axes, and
-    their products with a swap of two axes whose principal moments tie (:data:`MOMENT_TIE`) in
-    either object. Returns a list of (3, 3) proper rotations, the identity first."""
+    their products with a swap of two axes whose second moments of mass tie (:data:`MOMENT_TIE`)
+    in either object. Returns a list of (3, 3) proper rotations, the identity first."""
     starts = list(_FLIPS)
     for i, j in ((0, 1), (1, 2), (0, 2)):
         tie = False
         for obj in (target, source):
-            mi, mj = np.diag(obj.inertia)[[i, j]]
+            mi, mj = _spread(obj)[[i, j]]
             tie |= abs(mi - mj) <= MOMENT_TIE * max(mi, mj)
         if tie:
             swap = np.eye(3)[[j if k == i else i if k == j else k for k in range(3)]]
@@ -408,6 +422,7 @@ def transfer_labels(
         source=source.name,
         registration=reg,
         distances=np.asarray(dist),
+        source_index=np.flatnonzero(keep),
         n_source=len(source_labels),
         n_rejected_distance=int((~near).sum()),
         n_rejected_direction=int((near & ~keep).sum()),
