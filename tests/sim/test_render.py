@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
+import pytest
 import trimesh
 from _sim_testlib import open_posture, palm_pose
 
+from taskgrasp.models.objects import get_object
 from taskgrasp.sim import approach, autograsp, wrist_from_palm
 from taskgrasp.sim.render import (
+    MAX_PLOT_FACES,
+    display_mesh,
     grasp_scene,
     hand_meshes,
     plot_grasp,
@@ -50,3 +56,49 @@ def test_png_and_scenes(tmp_path, hands, objects):
     assert len(back.geometry) == len(scene.geometry)
     html = write_grasp_html(result, hand, obj, tmp_path / "grasp.html").read_text()
     assert "<html" in html.lower() and len(html) > 100_000  # three.js + GLB embedded
+
+
+def _silhouette_error(full, shown):
+    bbox = np.abs(shown.bounds - full.bounds).max() / full.extents.max()
+    return bbox, abs(shown.area / full.area - 1)
+
+
+def test_large_meshes_are_decimated_to_the_face_budget_keeping_the_silhouette():
+    r = 0.04
+    sphere = trimesh.creation.icosphere(subdivisions=6, radius=r)  # 81,920 faces
+    shown = display_mesh(sphere)
+    assert len(shown.faces) <= MAX_PLOT_FACES == 6000
+    bbox, area = _silhouette_error(sphere, shown)
+    assert bbox < 0.01 and area < 0.01
+    assert shown.area == pytest.approx(4 * np.pi * r**2, rel=0.01)  # the analytic sphere
+    torus = get_object("torus").mesh  # 12,288 faces, non-convex
+    bbox, area = _silhouette_error(torus, display_mesh(torus))
+    assert bbox < 0.01 and area < 0.03
+    small = get_object("hammer").mesh
+    assert display_mesh(small) is small  # within the budget: drawn as it is
+    # every k-th face (what the renders did before) drops half of the torus's surface
+    every_other = torus.faces[::2]
+    assert trimesh.Trimesh(torus.vertices, every_other).area / torus.area < 0.51
+
+
+def test_png_of_a_large_mesh_and_of_the_collision_parts(hands, objects, tmp_path):
+    hand, obj, result = _grasp(hands, objects)
+    big = dataclasses.replace(obj, mesh=trimesh.creation.icosphere(subdivisions=6, radius=0.04))
+    fig = plot_grasp(result, hand, big)
+    polys = fig.axes[0].collections[0]
+    assert len(polys.get_facecolor()) <= MAX_PLOT_FACES  # one colour per drawn polygon
+    boxes = tuple(
+        trimesh.creation.box(extents=(0.02, 0.02, 0.02)).apply_translation((x, 0, 0))
+        for x in (-0.03, 0.0, 0.03)
+    )
+    split = dataclasses.replace(obj, parts=boxes)
+    fig = plot_grasp(result, hand, split, parts=True)
+    colours = [tuple(np.round(c.get_facecolor()[0], 6)) for c in fig.axes[0].collections[:3]]
+    assert len(set(colours)) == 3 and all(0 < c[3] < 1 for c in colours)  # distinct, translucent
+    fig.savefig(tmp_path / "parts.png", dpi=50)
+    scene = grasp_scene(result, hand, split, parts=True)
+    names = sorted(n for n in scene.geometry if n.startswith("part_"))
+    assert names == ["part_0", "part_1", "part_2"]
+    assert not any(n.startswith("object_") for n in scene.geometry)
+    rgba = {tuple(scene.geometry[n].visual.face_colors[0]) for n in names}
+    assert len(rgba) == 3 and all(c[3] < 255 for c in rgba)
