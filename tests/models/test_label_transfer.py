@@ -86,6 +86,33 @@ def test_moved_and_rescaled_object_gets_its_labels_back(name, seed):
     assert cos.max() <= 0.5
 
 
+def test_per_axis_scales_recover_a_stretched_object():
+    src = get_object("hammer")
+    S = np.diag([1.1, 0.9, 1.0])  # along the hammer's principal axes (they stay principal)
+    rng = np.random.default_rng(8)
+    G = np.eye(4)
+    G[:3, :3] = Rotation.random(rng=rng).as_matrix()
+    G[:3, 3] = rng.uniform(-0.1, 0.1, 3)
+    M = G @ np.diag([1.1, 0.9, 1.0, 1.0])
+    mesh = src.mesh.copy()
+    mesh.apply_transform(M)
+    tgt = make_object_model("stretched", mesh, density=1.0, mass_source="test", source="imported")
+    K = np.linalg.inv(tgt.T_design_object) @ M
+    labels = label_object(src, np.random.default_rng(0))
+    tr = transfer_labels(tgt, src, labels, scaling="axes")
+    np.testing.assert_allclose(tr.registration.scales, np.diag(S), atol=0.01)
+    truth = labels.positions @ K[:3, :3].T + K[:3, 3]
+    err = np.linalg.norm(tr.labels.positions - truth[tr.source_index], axis=1)
+    assert np.median(err) < 1.5e-3 and err.max() < 3e-3  # measured 0.15 / 0.27 mm
+    # none is off the surface; the stretch tilts slanted faces, so labels near the 60-degree
+    # limit lose their direction (12 of 81 here)
+    assert tr.n_rejected_distance == 0 and len(tr.labels) >= 0.8 * len(labels)
+    uniform = transfer_labels(tgt, src, labels, scaling="uniform")
+    assert uniform.rms > 1.5 * tr.rms  # one scale cannot fit a stretch
+    best = transfer_labels(tgt, src, labels)  # default: the model that carries more labels
+    assert len(best.labels) == max(len(tr.labels), len(uniform.labels))
+
+
 def test_similarity_recovers_a_known_transform():
     rng = np.random.default_rng(4)
     x = rng.normal(size=(50, 3))

@@ -107,6 +107,8 @@ def transfer_config(transfer: LabelTransfer) -> dict:
         "registration_rms_m": float(reg.rms),
         "inlier_fraction": float(reg.inlier_fraction),
         "scale": float(reg.scale),
+        "scaling": reg.scaling,
+        "scales": [float(v) for v in reg.scales],
         "T_target_source": np.asarray(reg.T_target_source).round(12).tolist(),
         "tol_m": float(transfer.tol),
         "n_source": int(transfer.n_source),

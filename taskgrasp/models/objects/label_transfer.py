@@ -41,9 +41,12 @@ from .model import ObjectModel
 
 __all__ = [
     "MOMENT_TIE",
+    "SCALINGS",
     "LabelTransfer",
     "Registration",
+    "axis_similarity",
     "best_match",
+    "carry_labels",
     "icp",
     "initial_rotations",
     "register",
@@ -51,6 +54,8 @@ __all__ = [
     "transfer_labels",
 ]
 
+#: Registration models of :func:`transfer_labels`.
+SCALINGS = ("best", "uniform", "axes")
 #: Relative difference of two principal second moments of mass below which their axes may swap.
 MOMENT_TIE = 0.2
 _FLIPS = [np.diag(s) for s in ((1, 1, 1), (1, -1, -1), (-1, 1, -1), (-1, -1, 1))]
@@ -63,9 +68,10 @@ class Registration:
     Attributes
     ----------
     T_target_source : (4, 4) float array
-        ``[[s R, t], [0, 1]]``: ``p_target = s R p_source + t`` (m).
+        ``[[R diag(s), t], [0, 1]]``: ``p_target = R (s * p_source) + t`` (m); a similarity
+        ``s R`` when the three scales are equal.
     scale : float
-        ``s``.
+        Geometric mean of the scales (the scale of a similarity).
     rotation : (3, 3) float array
         ``R`` (proper rotation).
     rms : float
@@ -75,6 +81,10 @@ class Registration:
     start : int
         Index of the winning start of :func:`initial_rotations`.
     iterations : int
+    scales : (3,) float array
+        Scale along each source principal axis (all ``scale`` for a similarity).
+    scaling : str
+        ``uniform`` or ``axes`` (:func:`register`).
     """
 
     T_target_source: np.ndarray
@@ -84,6 +94,12 @@ class Registration:
     inlier_fraction: float
     start: int
     iterations: int
+    scales: np.ndarray | None = None
+    scaling: str = "uniform"
+
+    def __post_init__(self):
+        if self.scales is None:
+            object.__setattr__(self, "scales", np.full(3, float(self.scale)))
 
 
 @dataclass(frozen=True)
@@ -196,10 +212,42 @@ def _samples(obj: ObjectModel, n: int, rng: np.random.Generator) -> np.ndarray:
     return points
 
 
+def axis_similarity(
+    x: np.ndarray, y: np.ndarray, rot: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Least-squares ``y ~ R (s * x) + t`` with one scale per source axis: one alternation.
+
+    With the rotation fixed at ``rot`` the scales and the translation are a linear regression
+    per axis of ``R^T y`` on ``x``; with those scales fixed the rotation and translation are an
+    orthogonal Procrustes fit (Umeyama without scale) of ``s * x`` onto ``y``.
+
+    Parameters
+    ----------
+    x, y : (n, 3) float arrays, paired
+    rot : (3, 3) current rotation
+
+    Returns
+    -------
+    s : (3,) positive scales, R : (3, 3) proper rotation, t : (3,)
+    """
+    w = y @ rot
+    xc = x - x.mean(axis=0)
+    wc = w - w.mean(axis=0)
+    scales = np.clip((xc * wc).sum(axis=0) / (xc**2).sum(axis=0), 1e-3, None)
+    sx = x * scales
+    mx, my = sx.mean(axis=0), y.mean(axis=0)
+    u, _, vt = np.linalg.svd((y - my).T @ (sx - mx))
+    d = np.ones(3)
+    if np.linalg.det(u) * np.linalg.det(vt) < 0:
+        d[2] = -1
+    rot = u @ np.diag(d) @ vt
+    return scales, rot, my - rot @ mx
+
+
 def icp(
     x: np.ndarray,
     y: np.ndarray,
-    s: float,
+    s,
     rot: np.ndarray,
     t: np.ndarray,
     *,
@@ -208,16 +256,19 @@ def icp(
     trees: tuple[cKDTree, cKDTree] | None = None,
     iterations: int = 60,
     rtol: float = 1e-4,
+    scaling: str = "uniform",
 ):
-    """Symmetric similarity ICP of point sets ``x`` (source) onto ``y`` (target).
+    """Symmetric ICP of point sets ``x`` (source) onto ``y`` (target): ``y ~ R (s * x) + t``.
 
     Each of ``x`` is paired with its nearest point of ``dense_y`` and each of ``y`` with its
-    nearest point of ``dense_x`` (mapped by the current similarity).
+    nearest point of ``dense_x`` (mapped by the current transform).
 
     Parameters
     ----------
     x : (n, 3) source surface samples; y : (m, 3) target surface samples (m)
-    s, rot, t : starting similarity
+    s : float or (3,) array
+        Starting scale (per source axis with ``scaling="axes"``).
+    rot, t : starting rotation (3, 3) and translation (3,)
     dense_x, dense_y : (N, 3), (M, 3) float arrays, optional
         Denser samples of the same surfaces to pair with (default ``x`` and ``y``).
     trees : (cKDTree, cKDTree), optional
@@ -226,26 +277,34 @@ def icp(
         At most this many updates.
     rtol : float
         Stop when the RMS improves by less than this fraction of itself.
+    scaling : {"uniform", "axes"}
+        A similarity (:func:`similarity`), or one scale per source principal axis
+        (:func:`axis_similarity`).
 
     Returns
     -------
-    s, rot, t, rms (m), distances (n + m,) m, iterations used
+    s (3,), rot, t, rms (m), distances (n + m,) m, iterations used
     """
     dense_x = x if dense_x is None else dense_x
     dense_y = y if dense_y is None else dense_y
     tree_x, tree_y = trees if trees is not None else (cKDTree(dense_x), cKDTree(dense_y))
+    s = np.broadcast_to(np.asarray(s, dtype=float), (3,)).copy()
     last = np.inf
     for k in range(iterations + 1):
-        _, j = tree_y.query(s * x @ rot.T + t)  # source -> target
-        _, i = tree_x.query((y - t) @ rot / s)  # target -> source, in the source frame
+        _, j = tree_y.query((x * s) @ rot.T + t)  # source -> target
+        _, i = tree_x.query(((y - t) @ rot) / s)  # target -> source, in the source frame
         src = np.vstack([x, dense_x[i]])
         dst = np.vstack([dense_y[j], y])
-        dist = np.linalg.norm(s * src @ rot.T + t - dst, axis=1)
+        dist = np.linalg.norm((src * s) @ rot.T + t - dst, axis=1)
         rms = float(np.sqrt(np.mean(dist**2)))
         if k == iterations or last - rms < rtol * rms:
             return s, rot, t, rms, dist, k
         last = rms
-        s, rot, t = similarity(src, dst)
+        if scaling == "axes":
+            s, rot, t = axis_similarity(src, dst, rot)
+        else:
+            scale, rot, t = similarity(src, dst)
+            s = np.full(3, scale)
     raise AssertionError("unreachable")
 
 
@@ -257,6 +316,7 @@ def register(
     tree_points: int = 6000,
     coarse: tuple[int, int] = (300, 1500),
     refine: int = 2,
+    scaling: str = "uniform",
     rng: np.random.Generator | None = None,
     tol: float = 0.002,
 ) -> Registration:
@@ -277,6 +337,10 @@ def register(
         ``(n_points, tree_points)`` of the coarse stage.
     refine : int
         Coarse fits refined; 0 returns the best coarse fit (what :func:`best_match` uses).
+    scaling : {"uniform", "axes"}
+        One scale (a similarity), or one per source principal axis (for objects of other
+        proportions, e.g. a short claw hammer against a long one); starts from the extents'
+        ratios along the axes the start rotation pairs.
     rng : numpy.random.Generator, optional
         Draws the samples; default ``default_rng(0)`` so the same objects register the same.
     tol : float
@@ -286,6 +350,8 @@ def register(
     -------
     Registration
     """
+    if scaling not in ("uniform", "axes"):
+        raise ValueError(f"register: scaling={scaling!r}; expected 'uniform' or 'axes'")
     rng = np.random.default_rng(0) if rng is None else rng
     n_dense = max(tree_points, n_points, *coarse) if refine else max(coarse)
     ys, xs = _samples(target, n_dense, rng), _samples(source, n_dense, rng)
@@ -298,7 +364,13 @@ def register(
         trees = (cKDTree(dense_x), cKDTree(dense_y))
         fits = []
         for k, start in starts:
-            s, rot, t = (s0, start, np.zeros(3)) if isinstance(start, np.ndarray) else start
+            if isinstance(start, np.ndarray):  # a start rotation: scales from the extents
+                pairs = np.abs(start).argmax(axis=0)  # source axis j -> target axis pairs[j]
+                ratio = target.dimensions[pairs] / source.dimensions
+                s = ratio if scaling == "axes" else s0
+                s, rot, t = s, start, np.zeros(3)
+            else:
+                s, rot, t = start
             s, rot, t, rms, dist, it = icp(
                 xs[:n_pair],
                 ys[:n_pair],
@@ -310,13 +382,16 @@ def register(
                 trees=trees,
                 iterations=iterations,
                 rtol=rtol,
+                scaling=scaling,
             )
             T = np.eye(4)
-            T[:3, :3], T[:3, 3] = s * rot, t
-            fits.append(Registration(T, s, rot, rms, float(np.mean(dist <= tol)), k, it))
+            T[:3, :3], T[:3, 3] = rot * s, t  # R diag(s)
+            scale = float(np.exp(np.log(s).mean()))
+            inliers = float(np.mean(dist <= tol))
+            fits.append(Registration(T, scale, rot, rms, inliers, k, it, s.copy(), scaling))
         fits.sort(key=lambda f: f.rms)
         if refine and len(stages) == 1:
-            best = [(f.start, (f.scale, f.rotation, f.T_target_source[:3, 3])) for f in fits]
+            best = [(f.start, (f.scales, f.rotation, f.T_target_source[:3, 3])) for f in fits]
             stages.append(((n_points, tree_points), best[:refine], 60, 1e-4))
     return fits[0]
 
@@ -363,6 +438,7 @@ def transfer_labels(
     *,
     tol: float = 0.002,
     registration: Registration | None = None,
+    scaling: str = "best",
     rng: np.random.Generator | None = None,
 ) -> LabelTransfer:
     """Carry ``source_labels`` onto ``target`` through a shape registration (module docstring).
@@ -379,6 +455,13 @@ def transfer_labels(
         projection, for the label to be kept.
     registration : Registration, optional
         Use this instead of :func:`register` (e.g. a known transform).
+    scaling : {"best", "uniform", "axes"}
+        Registration model (:func:`register`): a similarity, one scale per principal axis, or
+        (default) both, keeping the one that carries more labels (ties: the lower residual).
+        On the 14 shared scans from their best-matching library objects a similarity kept 352
+        labels, per-axis scales 397 and the better of the two 455 (neither wins everywhere:
+        per-axis scales fit a short claw hammer to the long library hammer, 9 -> 37 labels,
+        but lose the drill's handle, 32 -> 10).
     rng : numpy.random.Generator, optional
         Passed to :func:`register`.
 
@@ -398,13 +481,40 @@ def transfer_labels(
         )
     if not tol > 0:
         raise ValueError(f"transfer_labels: tol={tol!r}; expected a distance > 0 in metres")
-    reg = registration or register(target, source, rng=rng, tol=tol)
+    if len(source_labels) == 0:
+        raise ValueError(f"transfer_labels: {source.name} has no labels to transfer")
+    if registration is not None:
+        return carry_labels(target, source, source_labels, registration, tol)
+    if scaling not in SCALINGS:
+        raise ValueError(f"transfer_labels: scaling={scaling!r}; expected one of {SCALINGS}")
+    modes = ("uniform", "axes") if scaling == "best" else (scaling,)
+    tries = [
+        carry_labels(
+            target,
+            source,
+            source_labels,
+            register(target, source, scaling=m, rng=rng, tol=tol),
+            tol,
+        )
+        for m in modes
+    ]
+    return min(tries, key=lambda tr: (-len(tr.labels), tr.rms))
+
+
+def carry_labels(
+    target: ObjectModel,
+    source: ObjectModel,
+    source_labels: ThumbLabels,
+    reg: Registration,
+    tol: float = 0.002,
+) -> LabelTransfer:
+    """Step 3 of the module docstring: map, measure, reject, project, snap, for a registration."""
     T = reg.T_target_source
     mapped = source_labels.positions @ T[:3, :3].T + T[:3, 3]
     closest, dist, tri = trimesh.proximity.closest_point(target.mesh, mapped)
     near = dist <= tol
     normals = target.mesh.face_normals[tri]
-    turned = source_labels.directions @ reg.rotation.T
+    turned = (source_labels.directions * reg.scales) @ reg.rotation.T
     names = np.array([("+x", "+y", "+z")[int(np.argmax(np.abs(d)))] for d in turned])
     cosines = np.abs(np.einsum("ij,ij->i", normals, np.array([AXES[a] for a in names])))
     keep = near & (cosines <= MAX_NORMAL_COS)
