@@ -65,7 +65,7 @@ __all__ = [
 PAD_RADIUS = 0.010
 #: How far the pad sphere may dip into neighbouring surface and still count as fitting, m.
 MAX_PENETRATION = 0.0005
-#: Deepest a label may lie inside the object's convex hull, m (one pad diameter).
+#: Longest straight way of the pad inside the convex hull to a label, m (one pad diameter).
 MAX_HULL_DEPTH = 0.020
 #: Axis preference: across the long axis first (the wrap of a handle), the long axis last.
 DEFAULT_PREFER = ("+y", "+z", "+x")
@@ -260,7 +260,7 @@ class AutoLabelCandidates:
     clearance : (m,) float array
         :func:`pad_clearance`, m.
     depth : (m,) float array
-        :func:`hull_depth`, m.
+        :func:`access_depth`, m; NaN where not measured (the pad does not fit or no axis).
     axes : (m,) str array
         First admissible preferred axis, ``""`` where none.
     pad_fits, shallow, keep : (m,) bool arrays

@@ -9,20 +9,27 @@ labelled object. Here (issue #15, part 3b):
    proper axis-sign flips; when two principal second moments of mass of an object are within
    :data:`MOMENT_TIE` of each other those axes may come out swapped, and the flips of the swap
    are tried as well. The scale starts at the geometric mean of the extents' ratios. Each start
-   is refined by ICP and the lowest residual wins.
+   is refined by ICP on a coarse sample, the best two again on a fine one, and the lowest
+   residual wins. ``scaling="axes"`` fits one scale per source principal axis instead,
+   ``p_target = R (s * p_source) + t`` (objects of other proportions: a short claw hammer
+   against the long library hammer); :func:`transfer_labels` tries both by default and keeps
+   the one that carries more labels.
 2. **ICP** (:func:`icp`): our own, over surface samples with scipy's ``cKDTree``, because the
    fit must be *symmetric*: ``trimesh.registration.icp`` matches source points to the target
    only, and with a free scale a one-sided fit can shrink the source onto part of the target
    (every source point finds a close target point while half of the target is left uncovered).
    Here each iteration pairs every source sample with its nearest target sample *and* every
    target sample with its nearest source sample, and solves the similarity in closed form
-   (Umeyama 1991). The residual is the RMS of the paired distances in the target frame (m).
-3. **Carrying the labels** (:func:`transfer_labels`): each label position is mapped by the
-   similarity; its distance to the target's triangle surface (exact closest point, before any
-   projection) is measured, and labels farther than ``tol`` (2 mm) are rejected. The rest are
-   projected to the closest target surface point and take the target face's outward normal
-   there; the direction is rotated by ``R``, snapped to the nearest target object axis, and the
-   label is dropped when that axis is no longer admissible (``|axis . n| > MAX_NORMAL_COS``).
+   (Umeyama 1991; :func:`axis_similarity` for per-axis scales). The residual is the RMS of the
+   paired distances in the target frame (m): it includes the samples' spacing (about 1.6 mm
+   for the library hammer against itself), so it ranks matches rather than measuring error.
+3. **Carrying the labels** (:func:`transfer_labels`, :func:`carry_labels`): each label
+   position is mapped by the registration; its distance to the target's triangle surface
+   (exact closest point, before any projection) is measured, and labels farther than ``tol``
+   (2 mm) are rejected. The rest are projected to the closest target surface point and take the
+   target face's outward normal there; the direction is mapped (``R (s * d)``), snapped to the
+   nearest target object axis, and the label is dropped when that axis is no longer admissible
+   (``|axis . n| > MAX_NORMAL_COS``).
    Region names are kept; the source is ``transferred``.
 
 :func:`best_match` ranks candidate objects by their coarse registration residual.
