@@ -31,7 +31,7 @@ from .annealing import anneal
 from .evaluate import Evaluation, Evaluator, TaskWrenches
 from .finalists import rescore_finalists
 from .inputs import load_arm, load_labels, load_task, load_task_motion
-from .search import coarse_to_fine, grid_search, score_key, spread_stage
+from .search import coarse_to_fine, grid_search, more_label_batches, score_key, spread_stage
 from .select import rank as rank_grasps
 from .thumb import PlanningInputError, SearchGrid
 
@@ -381,12 +381,20 @@ def search(
     both_directions: bool = True,
     n_jobs: int = 1,
     progress: bool = False,
+    widen: bool = True,
+    widen_budget: float | None = None,
 ) -> list[Evaluation]:
     """Stage 4: run the planner and return every evaluated candidate in evaluation order.
 
     ``graspit_sa`` anneals ``budget`` evaluations; the thumb planners search the grid over the
     thumb labels of the object (at most ``max_labels``, evenly spread), ``thumb_grid`` in
     ``n_jobs`` processes. Arguments as in :func:`plan`.
+
+    ``thumb_refine`` widens when it finds no force closure (``widen``,
+    :func:`~taskgrasp.planning.search.coarse_to_fine`): near misses, then the labels left out
+    by ``max_labels`` in batches of ``max_labels``
+    (:func:`~taskgrasp.planning.search.more_label_batches`), then ``widen_budget``
+    evaluations of the full grid (default: as many as its first coarse pass).
     """
     bar = None
     if progress:
@@ -403,8 +411,10 @@ def search(
         if max_labels is not None and max_labels < len(ids):
             ids = [int(i) for i in np.linspace(0, len(ids) - 1, max_labels).round()]
         if planner == "thumb_refine":
+            more = more_label_batches(labels, ids, len(ids)) if widen else []
             evals = coarse_to_fine(ev, labels, grid, label_ids=ids, both_directions=both_directions,
-                                   search_spread=sphere, progress=tick)  # fmt: skip
+                                   search_spread=sphere, widen=widen, more_labels=more,
+                                   widen_budget=widen_budget, progress=tick)  # fmt: skip
         elif n_jobs > 1:
             evals = _parallel_grid(ev, labels, grid, ids, both_directions, sphere, n_jobs, bar)
             if sphere:
