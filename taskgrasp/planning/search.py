@@ -43,6 +43,7 @@ from .evaluate import Evaluation, Evaluator
 from .thumb import SearchGrid, pad_target, thumb_pad, thumb_posture, wrist_from_thumb
 
 __all__ = [
+    "WIDENING_PHASES",
     "ThumbCandidate",
     "closure_residual",
     "coarse_to_fine",
@@ -51,6 +52,7 @@ __all__ = [
     "palm_gap",
     "palm_reach",
     "score_key",
+    "search_summary",
     "snap_palm",
     "spread_stage",
     "thumb_candidate",
@@ -508,3 +510,39 @@ def more_label_batches(labels, chosen: Iterable[int], size: int) -> list[list[in
         if rest:
             d = np.minimum(d, np.linalg.norm(P[rest] - P[order[-1]], axis=1))
     return [order[i : i + size] for i in range(0, len(order), size)]
+
+
+#: Phases of a widened :func:`coarse_to_fine` search, in the order they run.
+WIDENING_PHASES = ("near_miss", "more_labels", "grid")
+
+
+def search_summary(evals: list[Evaluation]) -> dict:
+    """What a thumb search spent and found, with and without its widening.
+
+    Returns
+    -------
+    dict
+        ``evaluations`` (all), ``found`` (a scored force-closure candidate), ``first_found``
+        (evaluations until the first one, -1 if none), ``best_epsilon`` (NaN if none),
+        ``phases`` (evaluations per ``meta["phase"]``), and ``unwidened_evaluations`` /
+        ``unwidened_found``: the same for the search without widening, which is the prefix of
+        the evaluations before the first widening phase (widening only starts after the
+        unwidened search ended without force closure; sphere types' spread stage aside).
+    """
+    phases: dict[str, int] = {}
+    for e in evals:
+        p = e.meta.get("phase", "")
+        phases[p] = phases.get(p, 0) + 1
+    fc = [k for k, e in enumerate(evals) if e.scored and e.force_closure]
+    start = next(
+        (k for k, e in enumerate(evals) if e.meta.get("phase") in WIDENING_PHASES), len(evals)
+    )
+    return dict(
+        evaluations=len(evals),
+        found=bool(fc),
+        first_found=fc[0] + 1 if fc else -1,
+        best_epsilon=max((evals[k].epsilon for k in fc), default=float("nan")),
+        phases=phases,
+        unwidened_evaluations=start,
+        unwidened_found=bool(fc) and fc[0] < start,
+    )
