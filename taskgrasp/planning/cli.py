@@ -24,7 +24,7 @@ from taskgrasp.sim.render import plot_grasp, write_grasp_html
 
 from .dataset import save_grasps
 from .inputs import _table
-from .plan import plan
+from .plan import failure_advice, plan
 
 __all__ = ["add_plan_parser", "cmd_plan"]
 
@@ -103,7 +103,7 @@ def cmd_plan(args) -> int:
         f"best found after {result.evaluations_to_best} (SIMULATED grasps)"
     )
     if table.empty:
-        print("no force-closure grasp found; rejections:", dict(result.rejections()))
+        print(failure_advice(result))
         return 1
     print(tabulate(table, headers="keys", floatfmt=".3f", showindex=False))
     if result.rank == "serial" and not result.grasps[0].effort >= 0:

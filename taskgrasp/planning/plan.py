@@ -7,7 +7,8 @@
 Planners (:data:`PLANNERS`): ``thumb_grid`` (every thumb label x the 5-degree grid,
 dissertation 6.3), ``thumb_refine`` (coarse-to-fine over the same grid, far fewer
 evaluations), ``graspit_sa`` (the unconstrained GraspIt!-style simulated-annealing baseline;
-``budget`` evaluations). All are charged one evaluation per candidate.
+``budget`` evaluations), ``antipodal`` (the parallel jaw: antipodal pad placements, ``budget``
+evaluations). All are charged one evaluation per candidate.
 """
 
 from __future__ import annotations
@@ -28,14 +29,23 @@ from taskgrasp.models.objects import OBJECTS, get_object
 from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
 
 from .annealing import anneal
+from .antipodal import PadEvaluator, antipodal_search, check_jaw_type
 from .evaluate import Evaluation, Evaluator, TaskWrenches
 from .finalists import rescore_finalists
 from .inputs import load_arm, load_labels, load_task, load_task_motion
-from .search import coarse_to_fine, grid_search, more_label_batches, score_key, spread_stage
+from .search import (
+    WIDENING_PHASES,
+    coarse_to_fine,
+    grid_search,
+    more_label_batches,
+    score_key,
+    spread_stage,
+)
 from .select import rank as rank_grasps
 from .thumb import PlanningInputError, SearchGrid
 
 __all__ = [
+    "HAND_PLANNERS",
     "PLANNERS",
     "PlanInputs",
     "PlanResult",
@@ -44,6 +54,7 @@ __all__ = [
     "check_request",
     "closed_grasps",
     "default_grid",
+    "failure_advice",
     "motion_effort",
     "plan",
     "planned_grasps",
@@ -52,7 +63,14 @@ __all__ = [
     "search",
 ]
 
-PLANNERS = ("thumb_grid", "thumb_refine", "graspit_sa")
+PLANNERS = ("thumb_grid", "thumb_refine", "graspit_sa", "antipodal")
+
+#: Planners of each hand (the thumb planners need a thumb; the antipodal one a parallel jaw).
+HAND_PLANNERS = {
+    "barrett": ("thumb_grid", "thumb_refine", "graspit_sa"),
+    "shadow": ("thumb_grid", "thumb_refine", "graspit_sa"),
+    "parallel_jaw": ("antipodal",),
+}
 
 #: Hand registry keys by model name (for worker processes and tables).
 _HAND_KEYS = {"barrett_bh8_280": "barrett", "shadow_hand": "shadow", "parallel_jaw": "parallel_jaw"}
@@ -274,12 +292,13 @@ def check_request(
     n_jobs: int,
     budget: int,
     known_object: bool,
+    grasp_type: str | None = None,
 ) -> str:
     """Stage 1: refuse a request that cannot be planned, before anything is loaded.
 
     Parameters
     ----------
-    object, hand, task, planner, rank, arm, top_n, n_jobs, budget
+    object, hand, task, planner, rank, arm, top_n, n_jobs, budget, grasp_type
         As in :func:`plan`.
     known_object : bool
         Whether the caller gave its own object model (then ``object`` only names it).
@@ -292,15 +311,27 @@ def check_request(
     Raises
     ------
     PlanningInputError
-        Naming the unknown object, hand or planner, a count below 1, or an effort ranking
-        without a task and an arm.
+        Naming the unknown object, hand or planner, a planner the hand cannot use (the
+        parallel jaw plans with ``antipodal`` only, the hands with a thumb with the others), a
+        power type for the parallel jaw (it has no palm), a count below 1, or an effort
+        ranking without a task and an arm.
     """
     if not known_object and object not in OBJECTS:
         raise PlanningInputError(f"object {object!r} is unknown; objects: {', '.join(OBJECTS)}")
-    if hand not in HANDS or hand == "parallel_jaw":
-        raise PlanningInputError(f"hand {hand!r} is not plannable; hands: barrett, shadow")
+    if hand not in HAND_PLANNERS:
+        raise PlanningInputError(
+            f"hand {hand!r} is not plannable; hands: {', '.join(HAND_PLANNERS)}"
+        )
     if planner not in PLANNERS:
         raise PlanningInputError(f"planner {planner!r} is unknown; planners: {', '.join(PLANNERS)}")
+    if planner not in HAND_PLANNERS[hand]:
+        why = "it has no thumb" if hand == "parallel_jaw" else "it is not a parallel jaw"
+        raise PlanningInputError(
+            f"planner {planner!r} cannot plan hand {hand!r} ({why}); use planner="
+            f"{' or planner='.join(HAND_PLANNERS[hand])}"
+        )
+    if hand == "parallel_jaw" and grasp_type is not None:
+        check_jaw_type(resolve_type(grasp_type))
     if top_n < 1 or n_jobs < 1 or budget < 1:
         raise PlanningInputError("top_n, n_jobs and budget must be >= 1")
     rank = rank or ("coverage" if task else "epsilon")
@@ -386,9 +417,11 @@ def search(
 ) -> list[Evaluation]:
     """Stage 4: run the planner and return every evaluated candidate in evaluation order.
 
-    ``graspit_sa`` anneals ``budget`` evaluations; the thumb planners search the grid over the
-    thumb labels of the object (at most ``max_labels``, evenly spread), ``thumb_grid`` in
-    ``n_jobs`` processes. Arguments as in :func:`plan`.
+    ``graspit_sa`` anneals ``budget`` evaluations, ``antipodal`` (the parallel jaw) evaluates
+    up to ``budget`` antipodal pad placements
+    (:func:`~taskgrasp.planning.antipodal.antipodal_search`, soft pads); the thumb planners
+    search the grid over the thumb labels of the object (at most ``max_labels``, evenly
+    spread), ``thumb_grid`` in ``n_jobs`` processes. Arguments as in :func:`plan`.
 
     ``thumb_refine`` widens when it finds no force closure (``widen``,
     :func:`~taskgrasp.planning.search.coarse_to_fine`): near misses, then the labels left out
@@ -404,6 +437,12 @@ def search(
     grid, sphere = inputs.grid, inputs.sphere
     if planner == "graspit_sa":
         evals = anneal(ev, budget=budget, seed=seed, progress=tick)
+    elif planner == "antipodal":
+        check_jaw_type(ev.grasp_type)
+        pad_ev = PadEvaluator.like(ev)
+        evals = antipodal_search(pad_ev, np.random.default_rng(seed), budget=budget,
+                                 progress=tick)  # fmt: skip
+        ev.n_evaluations = pad_ev.n_evaluations
     else:
         # a scaled `obj` keeps the labels of the library object it was made from
         labels = load_labels(inputs.store, inputs.object, labels_ref)
@@ -664,3 +703,55 @@ def plan(
                   else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip
     return PlanResult(object, inputs.hand.name, task, inputs.robot_type, planner, rank, grasps,
                       evals, time.perf_counter() - t0, inputs.task_wrenches, config)  # fmt: skip
+
+
+def failure_advice(result: PlanResult) -> str:
+    """What a plan without a force-closure grasp tried and what to try next (for the CLI).
+
+    Names the evaluations and rejections, the widening phases a ``thumb_refine`` search went
+    through (evaluations per ``meta["phase"]``), and the changes that can help: a precision
+    type when power candidates missed the palm, more labels (``max_labels``), the
+    unconstrained ``graspit_sa`` planner, a larger ``budget`` for the sampling planners.
+    """
+    rej = result.rejections()
+    n = result.n_evaluations
+    lines = [f"no force-closure grasp found in {n} evaluations; rejections: {dict(rej)}"]
+    phases = Counter(e.meta.get("phase", "-") for e in result.evaluations)
+    if any(phases.get(p) for p in WIDENING_PHASES):
+        spent = ", ".join(
+            f"{p} {phases[p]}" for p in ("coarse", "refine", *WIDENING_PHASES) if phases.get(p)
+        )
+        lines.append(
+            f"the search widened before giving up (evaluations per phase: {spent}): near "
+            "misses by closure residual and palm gap, the labels left out by max_labels, "
+            "then the full grid within its budget"
+        )
+    tips = []
+    if result.grasp_type is not None and BARRETT_TYPES[result.grasp_type].palm_contact:
+        missed = rej.get("palm_required", 0)
+        tips.append(
+            f"a precision type (grasp_type=precision): {missed} candidates closed without "
+            "the palm touching, which a power type needs"
+        )
+    if result.planner in ("thumb_grid", "thumb_refine"):
+        ml = result.config.get("max_labels")
+        more = (
+            f"max_labels={ml} was given; raise it or leave it unset to use every label"
+            if ml
+            else "every label was used; label more of the object's surface"
+        )
+        tips.append(f"more thumb labels ({more})")
+        tips.append("planner=graspit_sa (no thumb constraint; budget=... evaluations)")
+    else:
+        tips.append(f"a larger budget (budget={result.config.get('budget')} was used)")
+    if rej.get("initial_collision", 0) > 0.5 * max(n, 1):
+        tips.append(
+            "most candidates overlapped the object before closing: check the object's size "
+            "and units against the hand"
+        )
+    if result.planner == "antipodal" and n == 0:
+        tips.append(
+            "no antipodal pair fits the jaw's opening (85 mm) without collision: the object "
+            "may be too large for the parallel jaw"
+        )
+    return "\n".join([*lines, "try: " + "; ".join(tips)])

@@ -330,6 +330,8 @@ def _refine(run: _Run, lattice: _Lattice, out: list, key, top: int, rounds: int,
     ``stop(new)`` is true."""
     new, top_cells = [], None
     half = lattice.step_p / 2
+    if top < 1:
+        return new
     for _ in range(rounds):
         ranked = sorted((k, i) for i, e in enumerate(out + new) if (k := key(e)) is not None)
         pool = out + new
