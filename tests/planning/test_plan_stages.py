@@ -38,9 +38,15 @@ def test_check_request_picks_the_default_ranking_and_refuses_before_loading():
     assert check_request("mug", "barrett", None, **REQUEST) == "epsilon"
     assert check_request("mug", "shadow", None, **{**REQUEST, "rank": "coverage"}) == "coverage"
     assert check_request("my_scan", "barrett", None, **{**REQUEST, "known_object": True})
+    jaw = {**REQUEST, "planner": "antipodal"}
+    assert check_request("mug", "parallel_jaw", None, **jaw, grasp_type="precision") == "epsilon"
     bad = [
         (("mugg", "barrett", None), {}, "object 'mugg' is unknown"),
-        (("mug", "parallel_jaw", None), {}, "not plannable"),
+        (("mug", "gripper", None), {}, "hand 'gripper' is not plannable"),
+        (("mug", "parallel_jaw", None), {}, r"\(it has no thumb\); use planner=antipodal"),
+        (("mug", "barrett", None), {"planner": "antipodal"}, "it is not a parallel jaw"),
+        (("mug", "parallel_jaw", None), {**jaw, "grasp_type": "power"}, "has no palm"),
+        (("mug", "parallel_jaw", None), {**jaw, "grasp_type": "large_wrap"}, "has no palm"),
         (("mug", "barrett", None), {"planner": "magic"}, "planner 'magic' is unknown"),
         (("mug", "barrett", None), {"top_n": 0}, ">= 1"),
         (("mug", "barrett", "mug_lift_pour"), {"rank": "serial"}, "needs the motion effort"),
