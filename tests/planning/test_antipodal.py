@@ -7,8 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.hands import HANDS
 from taskgrasp.models.objects import get_object
+from taskgrasp.models.objects.mesh_import import import_object
 from taskgrasp.planning import PlanningInputError, plan
 from taskgrasp.planning.antipodal import (
     PAD_TORSION,
@@ -115,8 +117,6 @@ def test_antipodal_planner_finds_force_closure_with_opposite_normals(jaw, name):
 
 
 def test_plan_with_the_parallel_jaw(jaw, tmp_path):
-    from taskgrasp.data.store import DatasetStore
-
     r = plan("box", "parallel_jaw", None, "precision", planner="antipodal", budget=30,
              store=DatasetStore(tmp_path))  # fmt: skip
     assert r.planner == "antipodal" and r.n_evaluations == 30 and r.grasps
@@ -133,8 +133,6 @@ def test_plan_with_the_parallel_jaw(jaw, tmp_path):
 def test_antipodal_planner_on_a_shared_scan(jaw):
     if not SCANS.is_dir():
         pytest.skip(f"the shared scanned meshes are not at {SCANS}")
-    from taskgrasp.models.objects.mesh_import import import_object
-
     obj = import_object(SCANS / "power_drill.obj")
     ev = PadEvaluator(jaw, obj, "precision", mu=MU)
     out = antipodal_search(ev, np.random.default_rng(0), budget=40)
