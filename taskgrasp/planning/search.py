@@ -387,14 +387,15 @@ def coarse_to_fine(
     2. ``more_labels``: for each batch of label ids of ``more_labels`` (labels the caller left
        out, e.g. beyond ``max_labels``), its coarse pass, then refinement and ``near_miss``
        rounds as above;
-    3. ``grid``: the remaining cells of the full fine grid of every label tried, in chunks of
-       ``widen_chunk`` ordered by the residual of their nearest coarse cell, until a chunk
-       finds force closure or ``widen_budget`` grid evaluations are spent (default: as many
+    3. ``grid_fallback``: the remaining cells of the full fine grid of every label tried, in
+       chunks of ``widen_chunk`` ordered by the residual of their nearest coarse cell, until a
+       chunk finds force closure or ``widen_budget`` evaluations are spent (default: as many
        as the first coarse pass; ``math.inf`` = the whole grid; 0 = no grid phase);
 
     and once force closure is found the usual refinement runs around the best scored
     candidates. Each evaluation's ``meta["phase"]`` says what produced it (``coarse``,
-    ``refine``, ``near_miss``, ``more_labels``, ``grid``, ``spread``). Every candidate is one
+    ``refine``, ``near_miss``, ``more_labels``, ``grid_fallback``, ``spread``;
+    :func:`grid_search` tags its candidates ``grid``). Every candidate is one
     evaluation; the residual's distance queries cost none. A search whose coarse pass and
     refinement find force closure is exactly the unwidened one.
     """
@@ -483,7 +484,7 @@ class _Search:
             n = int(min(chunk, budget - spent))
             if n <= 0:
                 break
-            got = self.run(lat.take(rest[k : k + n]), lat.step_p / 2, "grid")
+            got = self.run(lat.take(rest[k : k + n]), lat.step_p / 2, "grid_fallback")
             self.out += got
             spent += len(got)
             if _found(got):
@@ -515,7 +516,7 @@ def more_label_batches(labels, chosen: Iterable[int], size: int) -> list[list[in
 
 
 #: Phases of a widened :func:`coarse_to_fine` search, in the order they run.
-WIDENING_PHASES = ("near_miss", "more_labels", "grid")
+WIDENING_PHASES = ("near_miss", "more_labels", "grid_fallback")
 
 
 def search_summary(evals: list[Evaluation]) -> dict:

@@ -98,7 +98,7 @@ def test_grid_fallback_spends_its_stated_budget_nearest_misses_first(barrett, bo
     ev = Evaluator(barrett, obj, "power")
     out = coarse_to_fine(ev, labels, SearchGrid(), label_ids=[7], coarse=4, both_directions=False,
                          refine_top=0, widen_budget=40, widen_chunk=16)  # fmt: skip
-    grid = [e for e in out if e.meta["phase"] == "grid"]
+    grid = [e for e in out if e.meta["phase"] == "grid_fallback"]
     assert 0 < len(grid) <= 40 and ev.n_evaluations == len(out)
     coarse = [e for e in out if e.meta["phase"] == "coarse"]
     best = min(coarse, key=lambda e: closure_residual(e, ev))
@@ -132,12 +132,12 @@ def test_failure_advice_says_what_was_tried_and_what_to_try():
                           meta={"phase": phase})  # fmt: skip
 
     evals = [ev("palm_required", "coarse")] * 3 + [ev("initial_collision", "near_miss")] * 2
-    evals += [ev("palm_required", "more_labels")] * 4 + [ev("palm_required", "grid")]
+    evals += [ev("palm_required", "more_labels")] * 4 + [ev("palm_required", "grid_fallback")]
     r = PlanResult("banana", "shadow_hand", None, "power", "thumb_refine", "epsilon", [], evals,
                    1.0, config={"max_labels": 8, "budget": 2000})  # fmt: skip
     text = failure_advice(r)
     assert "in 10 evaluations" in text and "'palm_required': 8" in text
-    assert "coarse 3, near_miss 2, more_labels 4, grid 1" in text
+    assert "coarse 3, near_miss 2, more_labels 4, grid_fallback 1" in text
     assert "grasp_type=precision): 8 candidates" in text
     assert "max_labels=8 was given" in text and "planner=graspit_sa" in text
     jaw = PlanResult("mug", "parallel_jaw", None, "precision", "antipodal", "epsilon", [], [],
