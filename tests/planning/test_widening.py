@@ -140,6 +140,11 @@ def test_failure_advice_says_what_was_tried_and_what_to_try():
     assert "coarse 3, near_miss 2, more_labels 4, grid_fallback 1" in text
     assert "grasp_type=precision): 8 candidates" in text
     assert "max_labels=8 was given" in text and "planner=graspit_sa" in text
+    grid = PlanResult("banana", "barrett_bh8_280", None, "precision", "thumb_grid", "epsilon", [],
+                      [ev("degenerate", "grid")] * 2, 1.0, config={})  # fmt: skip
+    text = failure_advice(grid)
+    assert "widened" not in text and "every label was used" in text
+    assert "grasp_type=precision" not in text
     jaw = PlanResult("mug", "parallel_jaw", None, "precision", "antipodal", "epsilon", [], [],
                      1.0, config={"budget": 100})  # fmt: skip
     text = failure_advice(jaw)
