@@ -16,8 +16,11 @@ from taskgrasp import paths
 from taskgrasp.catalog import build_dataset, load_recipe
 from taskgrasp.data.errors import DatasetNotFoundError
 from taskgrasp.models.arms import ARMS, Payload
-from taskgrasp.models.objects import get_object
-from taskgrasp.models.objects.labels import ThumbLabels
+from taskgrasp.models.objects import OBJECTS, get_object
+from taskgrasp.models.objects.auto_labels import auto_labels
+from taskgrasp.models.objects.label_datasets import labels_dataset_name
+from taskgrasp.models.objects.label_transfer import best_match, transfer_labels
+from taskgrasp.models.objects.labels import ThumbLabels, check_labels_on_surface
 from taskgrasp.tasks.mapping import (
     check_task_tool,
     map_task_motion,
@@ -33,7 +36,16 @@ from taskgrasp.tasks.wrench_spec import wrench_spec_names, wrench_spec_ref, wren
 from .evaluate import TaskWrenches
 from .thumb import PlanningInputError
 
-__all__ = ["ArmSetup", "default_ref", "load_arm", "load_labels", "load_task", "load_task_motion"]
+__all__ = [
+    "ArmSetup",
+    "default_ref",
+    "is_library_object",
+    "load_arm",
+    "load_labels",
+    "load_task",
+    "load_task_motion",
+    "resolve_labels",
+]
 
 #: Datasets cheap enough to build on first use.
 _AUTO_BUILD = ("thumb_placements",)
@@ -61,16 +73,15 @@ def _table(store, name: str, ref: str | None = None):
     return store.load(ref), store.manifest(ref)
 
 
-def load_labels(store, object_name: str, ref: str | None = None) -> ThumbLabels:
-    """The thumb labels of one object from the ``thumb_placements`` dataset."""
+def _labels_from_table(table, object_name: str, ref: str) -> ThumbLabels:
     import pyarrow.compute as pc
 
-    table, _ = _table(store, "thumb_placements", ref)
     rows = table.filter(pc.equal(table["object"], object_name)).sort_by("label_id")
     if rows.num_rows == 0:
         known = sorted(set(table["object"].to_pylist()))
         raise PlanningInputError(
-            f"object {object_name!r} has no thumb labels; labelled objects: {', '.join(known)}"
+            f"object {object_name!r} has no thumb labels in {ref}; labelled objects: "
+            f"{', '.join(known)}"
         )
 
     def vec(col):
@@ -84,6 +95,121 @@ def load_labels(store, object_name: str, ref: str | None = None) -> ThumbLabels:
         axes=np.array(rows["axis"].to_pylist()),
         regions=np.array(rows["region"].to_pylist()),
         sources=np.array(rows["source"].to_pylist()),
+    )
+
+
+def load_labels(store, object_name: str, ref: str | None = None) -> ThumbLabels:
+    """The thumb labels of one object from the ``thumb_placements`` dataset."""
+    table, manifest = _table(store, "thumb_placements", ref)
+    return _labels_from_table(table, object_name, manifest.ref)
+
+
+def is_library_object(obj) -> bool:
+    """Whether ``obj`` is the library's own model of its name (whose labels go by the name)."""
+    return obj.name in OBJECTS and obj is get_object(obj.name)
+
+
+def _own_labels_ref(store, name: str) -> str | None:
+    """``thumb_placements_<name>@<latest>`` when the store has labels of that object."""
+    dataset = labels_dataset_name(name)
+    try:
+        versions = store.versions(dataset)
+    except (OSError, ValueError):
+        versions = []
+    return f"{dataset}@{max(versions)}" if versions else None
+
+
+def _rows_labels(store, obj, ref: str) -> ThumbLabels:
+    """The labels of ``obj`` in the thumb-label dataset ``ref``, checked on its surface."""
+    try:
+        manifest = store.manifest(ref)
+    except (DatasetNotFoundError, ValueError) as err:
+        raise PlanningInputError(f"labels={ref}: {err}") from None
+    if manifest.kind != "thumb_placements":
+        raise PlanningInputError(
+            f"labels={ref} is a {manifest.kind!r} dataset; expected thumb labels "
+            f"(a thumb_placements or thumb_placements_<object> version)"
+        )
+    labels = _labels_from_table(store.load(ref), obj.name, ref)
+    check_labels_on_surface(obj, labels)
+    return labels
+
+
+def resolve_labels(
+    store, obj, labels=None, *, labels_ref: str | None = None, seed: int = 0
+) -> tuple[ThumbLabels, str]:
+    """The thumb labels a plan searches ``obj`` with, and a one-line account of where from.
+
+    Parameters
+    ----------
+    store : DatasetStore
+    obj : ObjectModel
+    labels : ThumbLabels or str, optional
+        ``None``: the library's labels of a library object (``labels_ref`` or the recipe's
+        ``thumb_placements``), else the latest ``thumb_placements_<name>`` of an imported one;
+        ``"auto"``: automatic labels over the surface the thumb pad can touch
+        (:func:`~taskgrasp.models.objects.auto_labels.auto_labels`, seeded by ``seed``);
+        ``"transfer:<object>"`` (``"transfer"``: the best-matching labelled library object):
+        carried from a labelled library object by shape matching
+        (:func:`~taskgrasp.models.objects.label_transfer.transfer_labels`); any other string
+        is a dataset ref; a :class:`ThumbLabels` is used as it is.
+    labels_ref : str, optional
+        The library's ``thumb_placements`` version (library objects and transfer sources).
+    seed : int
+
+    Raises
+    ------
+    PlanningInputError
+        No labels for the object (the message says how to get them), or an unknown source.
+    LabelsMismatchError
+        Labels that lie off ``obj``'s surface (they belong to another object).
+    """
+    if isinstance(labels, ThumbLabels):
+        check_labels_on_surface(obj, labels)
+        return labels, f"given ({len(labels)})"
+    if labels is None:
+        if is_library_object(obj):
+            ref = labels_ref or default_ref("thumb_placements")
+            return load_labels(store, obj.name, ref), ref
+        labels = _own_labels_ref(store, obj.name)
+        if labels is None:
+            raise PlanningInputError(
+                f"object {obj.name!r} has no thumb labels; give labels=auto (over the surface "
+                "the thumb pad can touch), labels=transfer:<library object> (carried across by "
+                "shape matching, e.g. transfer:power_drill; plain 'transfer' picks the best "
+                "match) or labels=<thumb_placements ref>"
+            )
+    if labels == "auto":
+        found = auto_labels(obj, np.random.default_rng(seed))
+        return found, f"auto ({len(found)}, seed {seed})"
+    if labels == "transfer" or labels.startswith("transfer:"):
+        return _transferred(store, obj, labels.partition(":")[2], labels_ref, seed)
+    return _rows_labels(store, obj, labels), labels
+
+
+def _transferred(store, obj, source: str, labels_ref: str | None, seed: int):
+    ref = labels_ref or default_ref("thumb_placements")
+    table, _ = _table(store, "thumb_placements", ref)
+    labelled = sorted(set(table["object"].to_pylist()))
+    if not source:
+        candidates = {n: get_object(n) for n in labelled}
+        source = best_match(obj, candidates, rng=np.random.default_rng(seed))[0][0]
+    if source not in labelled:
+        raise PlanningInputError(
+            f"labels=transfer:{source}: {source!r} has no labels in {ref}; labelled objects: "
+            f"{', '.join(labelled)}"
+        )
+    result = transfer_labels(obj, get_object(source), _labels_from_table(table, source, ref),
+                             rng=np.random.default_rng(seed))  # fmt: skip
+    if len(result.labels) == 0:
+        raise PlanningInputError(
+            f"labels=transfer:{source}: none of {result.n_source} labels landed within "
+            f"{result.tol * 1e3:g} mm of {obj.name}'s surface (registration rms "
+            f"{result.rms * 1e3:.1f} mm); try another source object or labels=auto"
+        )
+    return result.labels, (
+        f"transfer from {source} ({len(result.labels)} of {result.n_source}, rms "
+        f"{result.rms * 1e3:.2f} mm)"
     )
 
 

@@ -26,13 +26,14 @@ from taskgrasp.data.store import DatasetStore
 from taskgrasp.kinematics.effort import grasp_motion_effort
 from taskgrasp.models.hands import HANDS
 from taskgrasp.models.objects import OBJECTS, get_object, resolve_object
+from taskgrasp.models.objects.labels import ThumbLabels
 from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
 
 from .annealing import anneal
 from .antipodal import PadEvaluator, antipodal_search, check_jaw_type
 from .evaluate import Evaluation, Evaluator, TaskWrenches
 from .finalists import rescore_finalists
-from .inputs import load_arm, load_labels, load_task, load_task_motion
+from .inputs import load_arm, load_task, load_task_motion, resolve_labels
 from .request import check_values
 from .search import (
     WIDENING_PHASES,
@@ -65,6 +66,8 @@ __all__ = [
 ]
 
 PLANNERS = ("thumb_grid", "thumb_refine", "graspit_sa", "antipodal")
+#: The planners that search from thumb labels.
+THUMB_PLANNERS = ("thumb_grid", "thumb_refine")
 
 #: Planners of each hand (the thumb planners need a thumb; the antipodal one a parallel jaw).
 HAND_PLANNERS = {
@@ -266,6 +269,10 @@ class PlanInputs:
         The task's down-sampled wrench cluster (None without a task).
     grid : SearchGrid
         The thumb grid of the thumb-constrained planners.
+    labels : ThumbLabels or None
+        The thumb labels of the thumb planners (None: read by :func:`search` from the store).
+    labels_source : str
+        Where the labels came from (a dataset ref, ``auto (...)``, ``transfer from ...``).
     """
 
     object: str
@@ -277,6 +284,8 @@ class PlanInputs:
     f_max: float
     task_wrenches: TaskWrenches | None
     grid: SearchGrid
+    labels: ThumbLabels | None = None
+    labels_source: str = ""
 
     @property
     def sphere(self) -> bool:
@@ -369,13 +378,18 @@ def resolve_inputs(
     twc_ref: str | None = None,
     grid: SearchGrid | None = None,
     task_from: str | None = None,
+    labels=None,
+    labels_ref: str | None = None,
+    planner: str | None = None,
 ) -> PlanInputs:
     """Stage 2: the object and hand models, the robot grasp type, the force cap and the task
     wrenches (read from the ``twc`` dataset, down-sampled to ``twc_samples`` with ``seed``).
 
     Arguments as in :func:`plan`; ``store`` defaults to the project's datasets folder, ``obj``
     to the library's model of ``object``, ``f_max`` to the hand's (else no cap), ``grid`` to
-    :func:`default_grid`.
+    :func:`default_grid`. For a thumb ``planner`` the thumb labels are resolved here too
+    (:func:`~taskgrasp.planning.inputs.resolve_labels`), so a missing or foreign label set
+    is refused before the search.
     """
     store = store or DatasetStore(paths.datasets_root())
     obj = obj if obj is not None else get_object(object)
@@ -392,7 +406,11 @@ def resolve_inputs(
         else None
     )
     grid = grid if grid is not None else default_grid(hand)
-    return PlanInputs(object, hand, store, obj, model, robot_type, f_max, wrenches, grid)
+    found, source = None, ""
+    if planner in THUMB_PLANNERS:
+        found, source = resolve_labels(store, obj, labels, labels_ref=labels_ref, seed=seed)
+    return PlanInputs(object, hand, store, obj, model, robot_type, f_max, wrenches, grid, found,
+                      source)  # fmt: skip
 
 
 def build_evaluator(
@@ -450,8 +468,9 @@ def search(
                                  progress=tick)  # fmt: skip
         ev.n_evaluations = pad_ev.n_evaluations
     else:
-        # a scaled `obj` keeps the labels of the library object it was made from
-        labels = load_labels(inputs.store, inputs.object, labels_ref)
+        labels = inputs.labels
+        if labels is None:
+            labels, _ = resolve_labels(inputs.store, inputs.obj, labels_ref=labels_ref, seed=seed)
         ids = list(range(len(labels)))
         if max_labels is not None and max_labels < len(ids):
             ids = [int(i) for i in np.linspace(0, len(ids) - 1, max_labels).round()]
@@ -566,6 +585,7 @@ def plan(
     twc_ref: str | None = None,
     tms_ref: str | None = None,
     labels_ref: str | None = None,
+    labels: ThumbLabels | str | None = None,
     support: tuple | None = None,
     mu: float = 0.9,
     m: int = 8,
@@ -629,6 +649,12 @@ def plan(
     twc_ref, tms_ref, labels_ref : str, optional
         ``name@version`` of the twc, tms and thumb_placements datasets (default: the recipes
         in ``conf/dataset/``).
+    labels : ThumbLabels or str, optional
+        The thumb labels of the thumb planners: default the object's own (the library's, or
+        the latest ``thumb_placements_<name>`` of an imported object); ``auto``,
+        ``transfer:<library object>`` (``transfer`` = the best match), a dataset ref, or
+        labels given (:func:`~taskgrasp.planning.inputs.resolve_labels`). Labels off the
+        object's surface are refused.
     support : (normal, offset), optional
         A table under the object (object frame, see
         :func:`taskgrasp.planning.evaluate.table_support`): candidates reaching below it are
@@ -684,6 +710,9 @@ def plan(
         twc_ref=twc_ref,
         grid=grid,
         task_from=task_from,
+        labels=labels,
+        labels_ref=labels_ref,
+        planner=planner,
     )
     ev = build_evaluator(inputs, planner, support=support, mu=mu, m=m)
     evals = search(
@@ -725,7 +754,8 @@ def plan(
                   twc_samples=twc_samples, f_max=inputs.f_max, mu=mu, m=m,
                   finalist_m=finalist_m, finalist_top=finalist_top,
                   grid=inputs.grid.__dict__, twc_ref=twc_ref, tms_ref=tms_ref,
-                  labels_ref=labels_ref, support=None if ev.support is None
+                  labels_ref=labels_ref, labels=inputs.labels_source,
+                  support=None if ev.support is None
                   else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip
     return PlanResult(object, inputs.hand.name, task, inputs.robot_type, planner, rank, grasps,
                       evals, time.perf_counter() - t0, inputs.task_wrenches, config,
