@@ -26,7 +26,7 @@ jaws, contacts, epsilon, coverage), one evaluation per candidate:
 
 Contacts: a jaw pad is a rubber patch. Two hard point contacts can never be force closure (they
 cannot resist a torque about the line through them: the wrench space is degenerate), so the
-pads are scored as **soft fingers** (:class:`PadEvaluator`): the hard-finger friction pyramid
+pads are scored as **soft fingers** (:func:`pad_evaluator`): the hard-finger friction pyramid
 plus a torsional moment ``|tau_n| <= gamma f_n`` about the normal, ``gamma =``
 :data:`PAD_TORSION` (the torsional limit of a uniformly pressed disc of radius
 :data:`PAD_PATCH_RADIUS`, ``gamma = 2/3 mu r``; an estimate of the contact patch, not measured).
@@ -46,7 +46,6 @@ import numpy as np
 from taskgrasp.recognition.type_mapping import BARRETT_TYPES
 from taskgrasp.sim.autograsp import CONTACT_TOL
 from taskgrasp.sim.client import get_client
-from taskgrasp.wrench import DegenerateGraspError, coverage_curve
 
 from .evaluate import Evaluation, Evaluator
 from .thumb import PlanningInputError
@@ -55,7 +54,7 @@ __all__ = [
     "PAD_PATCH_RADIUS",
     "PAD_TORSION",
     "AntipodalPair",
-    "PadEvaluator",
+    "pad_evaluator",
     "antipodal_pairs",
     "antipodal_search",
     "check_jaw_type",
@@ -245,41 +244,10 @@ def _open_collides(hand, obj, T, q, tol: float = CONTACT_TOL) -> bool:
     return lh.gap(ob, 2 * tol) < -tol
 
 
-class PadEvaluator(Evaluator):
-    """An :class:`Evaluator` whose contacts are soft fingers (``torsional_friction``, m,
-    default :data:`PAD_TORSION`): the jaw's two pads are scored as rubber patches, the rest is
-    the Evaluator's path unchanged (one evaluation per call)."""
-
-    def __init__(self, *args, torsional_friction: float = PAD_TORSION, **kwargs):
-        super().__init__(*args, **kwargs)
-        self.torsional_friction = float(torsional_friction)
-
-    @classmethod
-    def like(cls, ev: Evaluator, **kwargs) -> PadEvaluator:
-        """A PadEvaluator with the hand, object, type, task, support, mu and m of ``ev``."""
-        out = cls(ev.hand, ev.obj, ev.grasp_type, ev.task, mu=ev.mu, m=ev.m,
-                  self_collision=ev.self_collision, support=ev.support, **kwargs)  # fmt: skip
-        out.n_evaluations = ev.n_evaluations
-        return out
-
-    def __call__(self, T_object_wrist, q_start, **meta) -> Evaluation:
-        out = super().__call__(T_object_wrist, q_start, **meta)
-        if out.rejected not in (None, "degenerate") or len(out.contacts) == 0:
-            return out
-        out.rejected = None
-        try:
-            gws = out.contacts.wrench_space(self.obj.characteristic_length, mu=self.mu, m=self.m,
-                                            torsional_friction=self.torsional_friction,
-                                            check_inward=False)  # fmt: skip
-        except DegenerateGraspError:
-            out.rejected = "degenerate"
-            return out
-        out.epsilon, out.volume = float(gws.epsilon), float(gws.volume)
-        out.force_closure = bool(gws.force_closure)
-        if self.task is not None:
-            curve = coverage_curve(gws, self.task.required)
-            out.coverage, out.k_min = float(curve(self.task.k0)), float(curve.k_min)
-        return out
+def pad_evaluator(hand, obj, grasp_type, task=None, **kwargs) -> Evaluator:
+    """An :class:`Evaluator` that scores the jaw's two pads as soft fingers (rubber patches,
+    torsional friction :data:`PAD_TORSION`); other keywords as the Evaluator's."""
+    return Evaluator(hand, obj, grasp_type, task, torsional_friction=PAD_TORSION, **kwargs)
 
 
 def antipodal_search(
@@ -298,7 +266,7 @@ def antipodal_search(
     Parameters
     ----------
     evaluator : Evaluator
-        Of the parallel jaw (use a :class:`PadEvaluator` for soft pads); its ``mu`` is the
+        Of the parallel jaw (use :func:`pad_evaluator` for soft pads); its ``mu`` is the
         antipodal test's friction.
     rng : numpy.random.Generator
         Surface samples and approach offsets.

@@ -111,6 +111,8 @@ def cmd_plan(args) -> int:
         kw["object"] = kw["obj"].name
     if kw.get("task"):
         kw["task"] = _resolve_task(store, str(kw["task"]))
+    if kw.get("hand") == "parallel_jaw":
+        kw.setdefault("grasp_type", "precision")  # the jaw has no palm for a power type
     kw.setdefault("progress", True)
     result = plan(store=store, **kw)
     table = result.table()

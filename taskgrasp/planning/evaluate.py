@@ -188,6 +188,9 @@ class Evaluator:
     support : (normal (3,), offset) , optional
         A supporting plane (a table, :func:`table_support`) in the object frame: a candidate
         whose hand reaches below it, open or closed, is rejected (``support_collision``).
+    torsional_friction : float, optional
+        Soft-finger torsional friction of every contact, m (None = hard fingers; the parallel
+        jaw's rubber pads use :data:`taskgrasp.planning.antipodal.PAD_TORSION`).
     """
 
     def __init__(
@@ -201,6 +204,7 @@ class Evaluator:
         m: int = 8,
         self_collision: bool | None = None,
         support: tuple | None = None,
+        torsional_friction: float | None = None,
     ):
         if grasp_type is not None and grasp_type not in BARRETT_TYPES:
             raise PlanningInputError(
@@ -211,6 +215,7 @@ class Evaluator:
         self.hand, self.obj, self.task = hand, obj, task
         self.grasp_type = grasp_type
         self.mu, self.m = mu, m
+        self.torsional_friction = torsional_friction
         self.self_collision = (
             hand.name == "shadow_hand" if self_collision is None else bool(self_collision)
         )
@@ -261,11 +266,13 @@ class Evaluator:
         out.rejected = self._palm_rule(out.palm_contact)
         if out.rejected is not None:
             return out
-        return score_contacts(out, self.obj.characteristic_length, self.task, mu=self.mu, m=self.m)
+        return score_contacts(out, self.obj.characteristic_length, self.task, mu=self.mu, m=self.m,
+                              torsional_friction=self.torsional_friction)  # fmt: skip
 
 
 def score_contacts(out: Evaluation, char_length: float, task: TaskWrenches | None = None, *,
-                   mu: float = 0.9, m: int = 8, phase: float = 0.0) -> Evaluation:  # fmt: skip
+                   mu: float = 0.9, m: int = 8, phase: float = 0.0,
+                   torsional_friction: float | None = None) -> Evaluation:  # fmt: skip
     """Score ``out.contacts`` in place: epsilon, volume, force closure and, with a task, the
     coverage ``Q(G, k0)`` and ``k_min`` of the wrenches the grasp must supply
     (``task.required``). A degenerate wrench space sets ``rejected = "degenerate"``.
@@ -281,6 +288,8 @@ def score_contacts(out: Evaluation, char_length: float, task: TaskWrenches | Non
         Friction coefficient and friction-pyramid edges.
     phase : float
         Orientation of the pyramids about each normal, rad (:mod:`taskgrasp.wrench.cones`).
+    torsional_friction : float, optional
+        Soft-finger torsional friction, m (None = hard fingers).
 
     Returns
     -------
@@ -288,7 +297,8 @@ def score_contacts(out: Evaluation, char_length: float, task: TaskWrenches | Non
         ``out``.
     """
     try:
-        gws = out.contacts.wrench_space(char_length, mu=mu, m=m, phase=phase, check_inward=False)
+        gws = out.contacts.wrench_space(char_length, mu=mu, m=m, phase=phase, check_inward=False,
+                                        torsional_friction=torsional_friction)  # fmt: skip
     except DegenerateGraspError:
         out.rejected = "degenerate"
         return out

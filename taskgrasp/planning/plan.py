@@ -30,7 +30,7 @@ from taskgrasp.models.objects.labels import ThumbLabels
 from taskgrasp.recognition.type_mapping import BARRETT_TYPES, HUMAN_TO_BARRETT
 
 from .annealing import anneal
-from .antipodal import PadEvaluator, antipodal_search, check_jaw_type
+from .antipodal import PAD_TORSION, antipodal_search, check_jaw_type
 from .evaluate import Evaluation, Evaluator, TaskWrenches
 from .finalists import rescore_finalists
 from .inputs import load_arm, load_task, load_task_motion, resolve_labels
@@ -417,11 +417,13 @@ def build_evaluator(
     inputs: PlanInputs, planner: str, *, support=None, mu: float = 0.9, m: int = 8
 ) -> Evaluator:
     """Stage 3: the evaluator every candidate goes through (closing, contacts, epsilon,
-    coverage). ``graspit_sa`` searches without a grasp-type rule; ``support``, ``mu`` and
+    coverage). ``graspit_sa`` searches without a grasp-type rule; the parallel jaw's pads are
+    soft fingers (:data:`~taskgrasp.planning.antipodal.PAD_TORSION`); ``support``, ``mu`` and
     ``m`` as in :func:`plan`."""
     robot_type = None if planner == "graspit_sa" else inputs.robot_type
+    torsion = PAD_TORSION if inputs.hand_name == "parallel_jaw" else None
     return Evaluator(inputs.hand, inputs.obj, robot_type, inputs.task_wrenches,
-                     support=support, mu=mu, m=m)  # fmt: skip
+                     support=support, mu=mu, m=m, torsional_friction=torsion)  # fmt: skip
 
 
 def search(
@@ -463,10 +465,7 @@ def search(
         evals = anneal(ev, budget=budget, seed=seed, progress=tick)
     elif planner == "antipodal":
         check_jaw_type(ev.grasp_type)
-        pad_ev = PadEvaluator.like(ev)
-        evals = antipodal_search(pad_ev, np.random.default_rng(seed), budget=budget,
-                                 progress=tick)  # fmt: skip
-        ev.n_evaluations = pad_ev.n_evaluations
+        evals = antipodal_search(ev, np.random.default_rng(seed), budget=budget, progress=tick)
     else:
         labels = inputs.labels
         if labels is None:
@@ -566,7 +565,7 @@ def plan(
     grasp_type: str | None = "power",
     *,
     task_from: str | None = None,
-    planner: str = "thumb_refine",
+    planner: str | None = None,
     rank: str | None = None,
     top_n: int = 5,
     seed: int = 0,
@@ -614,9 +613,10 @@ def plan(
     grasp_type : str or None
         Robot type (``power``, ``power_sphere``, ``precision``, ``precision_sphere``,
         ``lateral_pinch``) or a human type mapped by Table 3; None = unconstrained.
-    planner : str
-        One of :data:`PLANNERS` (default ``thumb_refine``: the exhaustive ``thumb_grid`` is
-        725 candidates per label and thumb direction).
+    planner : str, optional
+        One of :data:`PLANNERS`; default ``antipodal`` for the parallel jaw, else
+        ``thumb_refine`` (the exhaustive ``thumb_grid`` is 725 candidates per label and thumb
+        direction).
     rank : str, optional
         ``epsilon``, ``coverage``, ``weighted`` or ``serial``; default coverage with a task,
         else epsilon.
@@ -680,6 +680,7 @@ def plan(
     :func:`motion_effort`, :func:`planned_grasps`, then the :class:`PlanResult`.
     """
     check_values(task, locals())
+    planner = planner or ("antipodal" if hand == "parallel_jaw" else "thumb_refine")
     store = store if store is not None else DatasetStore(paths.datasets_root())
     if obj is None and object not in OBJECTS:  # a stored object or a mesh/URDF file
         obj = resolve_object(store, object)
@@ -695,6 +696,7 @@ def plan(
         n_jobs=n_jobs,
         budget=budget,
         known_object=obj is not None,
+        grasp_type=grasp_type,
     )
     t0 = time.perf_counter()
     inputs = resolve_inputs(

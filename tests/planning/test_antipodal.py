@@ -14,10 +14,10 @@ from taskgrasp.models.objects.mesh_import import import_object
 from taskgrasp.planning import PlanningInputError, plan
 from taskgrasp.planning.antipodal import (
     PAD_TORSION,
-    PadEvaluator,
     antipodal_pairs,
     antipodal_search,
     jaw_poses,
+    pad_evaluator,
     ray_exit,
 )
 from taskgrasp.planning.evaluate import Evaluator
@@ -91,7 +91,7 @@ def _check_antipodal(e):
 @pytest.mark.parametrize("name", ["box", "cylinder"])
 def test_antipodal_planner_finds_force_closure_with_opposite_normals(jaw, name):
     obj = get_object(name)
-    ev = PadEvaluator(jaw, obj, "precision", mu=MU)
+    ev = pad_evaluator(jaw, obj, "precision", mu=MU)
     out = antipodal_search(ev, np.random.default_rng(0), budget=40)
     assert len(out) == ev.n_evaluations == 40
     assert [e.index for e in out] == list(range(40))
@@ -134,7 +134,7 @@ def test_antipodal_planner_on_a_shared_scan(jaw):
     if not SCANS.is_dir():
         pytest.skip(f"the shared scanned meshes are not at {SCANS}")
     obj = import_object(SCANS / "power_drill.obj")
-    ev = PadEvaluator(jaw, obj, "precision", mu=MU)
+    ev = pad_evaluator(jaw, obj, "precision", mu=MU)
     out = antipodal_search(ev, np.random.default_rng(0), budget=40)
     fc = [e for e in out if e.scored and e.force_closure]
     assert len(out) == 40 and len(fc) >= 20  # observed: 34 (the other 6 touch the body)
