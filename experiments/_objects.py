@@ -1,10 +1,10 @@
 """Shared by ``plan_objects`` and ``benchmark_objects``: mesh folders, masses, one plan row.
 
-A *plan spec* is one ``{hand, grasp_type, planner}`` mapping of the config. The thumb planners
-get the object's automatic surface labels (:func:`taskgrasp.planning.batch.surface_labels`);
-any other planner (the parallel jaw's ``antipodal`` once it exists) goes through
-:func:`taskgrasp.planning.plan`, and a planner this taskgrasp does not have gives a row whose
-``status`` says so (never a score).
+A *plan spec* is one ``{hand, grasp_type, planner}`` mapping of the config, planned with
+:func:`taskgrasp.planning.plan` as ``taskgrasp plan`` does: the thumb planners on the object's
+automatic labels (:func:`taskgrasp.models.objects.auto_labels.auto_labels`), every planner for
+the config's task (a wrench specification, built for any object). A request the planner
+refuses gives a row whose ``status`` says why (never a score).
 """
 
 from __future__ import annotations
@@ -17,18 +17,10 @@ from omegaconf import OmegaConf
 
 from taskgrasp import paths
 from taskgrasp.models.objects import get_object
+from taskgrasp.models.objects.auto_labels import auto_labels
 from taskgrasp.planning import PlanningInputError, plan
-from taskgrasp.planning.batch import (
-    import_mesh,
-    library_meshes,
-    mesh_files,
-    plan_with_labels,
-    summary_row,
-    surface_labels,
-)
-
-#: Planners that take given thumb labels (the rest take none).
-THUMB_PLANNERS = ("thumb_refine", "thumb_grid")
+from taskgrasp.planning.batch import import_mesh, library_meshes, mesh_files, summary_row
+from taskgrasp.planning.plan import THUMB_PLANNERS
 
 
 def project_path(text: str) -> Path:
@@ -87,8 +79,9 @@ def mass_of(name: str, source: str, masses: dict) -> tuple[float | None, str]:
     return None, "default density x volume"
 
 
-def plan_spec(model, spec, labels, *, max_labels, seed, top_n=5):
-    """Plan one spec on ``model``.
+def plan_spec(model, spec, labels, *, max_labels, seed, top_n=5, task=None):
+    """Plan one spec on ``model`` (for ``task``: a wrench specification ``wrench:<name>``, or
+    None) with the thumb ``labels`` of the thumb planners.
 
     Returns
     -------
@@ -101,12 +94,10 @@ def plan_spec(model, spec, labels, *, max_labels, seed, top_n=5):
     row = {"hand": hand, "grasp_type": grasp_type or "-", "planner": planner}
     t0 = time.perf_counter()
     try:
-        if planner in THUMB_PLANNERS:
-            result = plan_with_labels(model, hand, grasp_type, labels, planner=planner,
-                                      max_labels=max_labels, seed=seed, top_n=top_n)  # fmt: skip
-        else:
-            result = plan(model.name, hand, None, grasp_type, planner=planner, obj=model,
-                          seed=seed, top_n=top_n)  # fmt: skip
+        thumb = planner in THUMB_PLANNERS
+        result = plan(model.name, hand, task, grasp_type, planner=planner, obj=model,
+                      labels=labels if thumb else None, max_labels=max_labels if thumb else None,
+                      seed=seed, top_n=top_n)  # fmt: skip
     except PlanningInputError as err:
         nan = float("nan")
         row.update(status=f"not planned: {err}", success=nan, epsilon=nan,
@@ -192,4 +183,4 @@ def import_row(name, path, source, *, masses, decompose, labels_n, seed, density
         row.update(decompose_parts=len(model.parts), import_decompose_s=seconds,
                    decompose_volume_ratio=parts_volume_ratio(model))  # fmt: skip
     rng = np.random.default_rng([int(seed), int(model.mesh_digest[7:15], 16)])
-    return row, model, surface_labels(model, rng, labels_n)
+    return row, model, auto_labels(model, rng, n=labels_n)

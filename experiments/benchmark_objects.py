@@ -57,7 +57,7 @@ def benchmark_rows(cfg: DictConfig, workdir: str) -> tuple[list[dict], str]:
             continue
         for spec in specs:
             row, _ = plan_spec(model, spec, labels, max_labels=cfg.max_labels, seed=cfg.seed,
-                               top_n=cfg.top_n)  # fmt: skip
+                               top_n=cfg.top_n, task=cfg.task)  # fmt: skip
             rows.append({**obj_row, **row})
             print(f"{name} / {row['hand']} {row['grasp_type']}: {row['status']}, success "
                   f"{row['success']}, {row['evaluations']} evaluations, "

@@ -50,7 +50,7 @@ def plan_file(cfg, path: Path, run, store) -> dict:
                                         seed=cfg.seed, density=cfg.density)  # fmt: skip
     spec = {"hand": cfg.hand, "grasp_type": cfg.grasp_type, "planner": cfg.planner}
     row, result = plan_spec(model, spec, labels, max_labels=cfg.max_labels, seed=cfg.seed,
-                            top_n=cfg.top_n)  # fmt: skip
+                            top_n=cfg.top_n, task=cfg.task)  # fmt: skip
     row = {**obj_row, **row, "grasps": None}
     if result is not None and result.grasps and cfg.save:
         manifest = save_grasps(store, result, obj=model)

@@ -23,9 +23,10 @@ decompose: null          # import_object(decompose=...) of the planned model; nu
 baseline: hull           # with decompose: the baseline import's method (hull = the convex hull)
 single_part: false       # true: merge each file's parts into one surface first (a visual scan),
                          # so the decomposition applies (multi-part files keep their parts)
-labels: 40               # automatic surface labels per object (seeded)
+labels: 40               # automatic thumb labels per object (seeded; auto_labels)
 max_labels: 4            # labels the planner uses (evenly spread)
 top_n: 5
+task: wrench:lift_hold   # a wrench specification (conf/task_wrench/; any object), or null
 specs:                   # (hand, grasp type, planner) planned on every object
   - {hand: barrett, grasp_type: power, planner: thumb_refine}
   - {hand: barrett, grasp_type: precision, planner: thumb_refine}

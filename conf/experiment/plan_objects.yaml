@@ -21,9 +21,10 @@ hand: barrett            # barrett | shadow (parallel_jaw with planner=antipodal
 grasp_type: power
 planner: thumb_refine
 decompose: null          # a decomposition method of import_object(decompose=...); null = none
-labels: 40               # automatic surface labels per object (seeded)
+labels: 40               # automatic thumb labels per object (seeded; auto_labels)
 max_labels: 8            # labels the planner uses (evenly spread)
 top_n: 5
+task: wrench:lift_hold   # a wrench specification (conf/task_wrench/; any object), or null
 save: true               # publish the grasps in the dataset store ($TASKGRASP_DATASETS)
 masses: {}               # file stem -> kg (e.g. {power_drill: 0.895}); else the density
 density: null            # kg/m^3 of objects without a mass; null = the importer's default

@@ -122,11 +122,14 @@ def test_plan_with_the_parallel_jaw(jaw, tmp_path):
     assert r.planner == "antipodal" and r.n_evaluations == 30 and r.grasps
     assert all(g.force_closure and not g.palm_contact for g in r.grasps)
     assert [g.epsilon for g in r.grasps] == sorted((g.epsilon for g in r.grasps), reverse=True)
+    # the jaw's default planner is antipodal; a thumb planner is refused before anything loads
+    default = plan("box", "parallel_jaw", None, "precision", budget=30,
+                   store=DatasetStore(tmp_path))  # fmt: skip
+    assert default.planner == "antipodal" and default.n_evaluations == 30
     with pytest.raises(PlanningInputError, match=r"\(it has no thumb\); use planner=antipodal"):
-        plan("box", "parallel_jaw", None, "precision")
+        plan("box", "parallel_jaw", None, "precision", planner="thumb_refine")
     with pytest.raises(PlanningInputError, match="needs a palm contact; the parallel jaw"):
-        plan("box", "parallel_jaw", None, "power", planner="antipodal", budget=5,
-             store=DatasetStore(tmp_path))  # fmt: skip
+        plan("box", "parallel_jaw", None, "power", store=DatasetStore(tmp_path))
 
 
 @pytest.mark.meshes

@@ -17,8 +17,9 @@ from taskgrasp.data.schemas import GRASPS, GRASPS_1_0
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.hands import HANDS
 from taskgrasp.models.objects import get_object
+from taskgrasp.models.objects.auto_labels import auto_labels
 from taskgrasp.planning import PlanningInputError, plan
-from taskgrasp.planning.batch import import_mesh, plan_with_labels, surface_labels
+from taskgrasp.planning.batch import import_mesh
 from taskgrasp.planning.dataset import save_grasps
 from taskgrasp.planning.export import export_grasps, export_records
 
@@ -42,8 +43,9 @@ def box_file(tmp_path_factory):
 @pytest.fixture(scope="module")
 def box_plan(box_file):
     model, _ = import_mesh(box_file, mass=0.3)
-    labels = surface_labels(model, np.random.default_rng(0), 20)
-    return model, plan_with_labels(model, "barrett", "precision", labels, max_labels=3)
+    labels = auto_labels(model, np.random.default_rng(0), n=20)
+    return model, plan("box", "barrett", None, "precision", obj=model, labels=labels,
+                       max_labels=3)  # fmt: skip
 
 
 @pytest.fixture(scope="module")
