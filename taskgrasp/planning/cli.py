@@ -22,6 +22,7 @@ from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.hands import HANDS
 from taskgrasp.models.objects import resolve_object
+from taskgrasp.models.objects.label_datasets import publish_labels
 from taskgrasp.models.objects.stored import looks_like_path
 from taskgrasp.sim.render import plot_grasp, write_grasp_html
 
@@ -93,6 +94,17 @@ def _resolve_task(store, task: str) -> str:
     )
 
 
+def _save_new_labels(store, result, asked, seed: int) -> None:
+    """Publish labels made for this plan (``labels=auto`` / ``transfer...``) as the next
+    ``thumb_placements_<object>`` version, so later plans of the object find them."""
+    if not isinstance(asked, str) or not (asked == "auto" or asked.startswith("transfer")):
+        return
+    method = "auto" if asked == "auto" else "transfer"
+    manifest = publish_labels(store, result.labels, method=method,
+                              config={"labels": result.config["labels"]}, seed=seed)  # fmt: skip
+    print(f"saved {manifest.ref} ({manifest.num_rows} thumb labels, {result.config['labels']})")
+
+
 def cmd_plan(args) -> int:
     from tabulate import tabulate
 
@@ -146,6 +158,7 @@ def cmd_plan(args) -> int:
             write_grasp_html(g, hand, obj, out / f"grasp_{g.rank}.html")
         print(f"renders: {out} (PNG + interactive HTML)")
     if extra["save"]:
+        _save_new_labels(store, result, kw.get("labels"), kw.get("seed", 0))
         manifest = save_grasps(store, result)
         print(f"saved {manifest.ref} ({manifest.num_rows} grasps)")
     return 0

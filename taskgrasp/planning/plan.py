@@ -141,6 +141,8 @@ class PlanResult:
         The plan's arguments (for provenance).
     obj : ObjectModel or None
         The object planned on (its mesh, frames and, for imported objects, file digest).
+    labels : ThumbLabels or None
+        The thumb labels the thumb planners searched (None for the other planners).
     """
 
     object: str
@@ -155,6 +157,7 @@ class PlanResult:
     task_wrenches: TaskWrenches | None = None
     config: dict = field(default_factory=dict)
     obj: object = None
+    labels: ThumbLabels | None = None
 
     @property
     def n_evaluations(self) -> int:
@@ -761,7 +764,7 @@ def plan(
                   else [ev.support[0].tolist(), ev.support[1]])  # fmt: skip
     return PlanResult(object, inputs.hand.name, task, inputs.robot_type, planner, rank, grasps,
                       evals, time.perf_counter() - t0, inputs.task_wrenches, config,
-                      inputs.obj)  # fmt: skip
+                      inputs.obj, inputs.labels)  # fmt: skip
 
 
 def failure_advice(result: PlanResult) -> str:
