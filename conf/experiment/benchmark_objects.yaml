@@ -36,7 +36,7 @@ full_specs:
   - {hand: barrett, grasp_type: precision, planner: thumb_refine}
   - {hand: shadow, grasp_type: power, planner: thumb_refine}
   - {hand: shadow, grasp_type: precision, planner: thumb_refine}
-  - {hand: parallel_jaw, grasp_type: null, planner: antipodal}   # once the antipodal planner exists
+  - {hand: parallel_jaw, grasp_type: precision, planner: antipodal}
 # Published YCB masses (kg) from /work/shared/reference/MODELS.md ("Everyday objects") for the
 # scans they name; scans not listed (blue_cup: only a range for cups; mini_claw_hammer_1: not
 # the YCB hammer) take the importer's default density x volume.

@@ -17,10 +17,10 @@ experiment:
   name: plan_objects
 objects_dir: ../shared/meshes/ocrtoc   # relative paths are read from the project root
 object: null             # a file stem of objects_dir; null = every file (a multirun sweeps them)
-hand: barrett            # barrett | shadow (parallel_jaw with planner=antipodal once it exists)
+hand: barrett            # barrett | shadow | parallel_jaw (with planner=antipodal)
 grasp_type: power
 planner: thumb_refine
-decompose: null          # a decomposition method of import_object(decompose=...); null = none
+decompose: null          # import_object(decompose=...): auto, coacd, vhacd, hull; null = auto
 labels: 40               # automatic thumb labels per object (seeded; auto_labels)
 max_labels: 8            # labels the planner uses (evenly spread)
 top_n: 5
