@@ -5,9 +5,11 @@
         planner=thumb_grid rank=serial arm=puma560 n_jobs=2
 
 Keys are the arguments of :func:`taskgrasp.planning.plan` plus ``out`` (folder of the renders,
-default ``outputs/plan/<object>_<hand>_<time>``), ``render`` (top grasps rendered, default 3)
-and ``save`` (publish a ``grasps`` dataset version, default true). A task may be given by a
-unique part of its name (``pour`` -> ``mug_lift_pour``). ``object`` may be a mesh or URDF file,
+default ``outputs/plan/<object>_<hand>_<time>``), ``render`` (top grasps rendered, default 3),
+``render_parts`` (draw the object's collision parts instead of its surface, default false) and
+``save`` (publish a ``grasps`` dataset version, and the thumb labels a plan made, default
+true). A task may be given by a unique part of its name (``pour`` -> ``mug_lift_pour``) or as a
+wrench specification (``task=wrench:lift_hold``). ``object`` may be a mesh or URDF file,
 imported on the way with ``name``, ``mass``, ``density``, ``units`` and ``decompose`` as in
 ``taskgrasp objects import``.
 """
@@ -32,7 +34,7 @@ from .plan import failure_advice, plan
 
 __all__ = ["add_plan_parser", "cmd_plan"]
 
-_EXTRA = {"out": None, "render": 3, "save": True}
+_EXTRA = {"out": None, "render": 3, "render_parts": False, "save": True}
 #: Keys of a mesh/URDF file imported on the fly (``object=path``), as ``taskgrasp objects import``.
 _IMPORT = ("name", "mass", "density", "units", "decompose")
 
@@ -153,9 +155,11 @@ def cmd_plan(args) -> int:
             title = f"#{g.rank} epsilon {g.epsilon:.3f}"
             if g.coverage == g.coverage:  # a task was given (coverage is not NaN)
                 title += f", Q(k0) {g.coverage:.2f}"
-            fig = plot_grasp(g, hand, obj, title=title, note="simulated grasp (taskgrasp plan)")
+            parts = bool(extra["render_parts"])
+            fig = plot_grasp(g, hand, obj, title=title, note="simulated grasp (taskgrasp plan)",
+                             parts=parts)  # fmt: skip
             fig.savefig(out / f"grasp_{g.rank}.png", dpi=110)
-            write_grasp_html(g, hand, obj, out / f"grasp_{g.rank}.html")
+            write_grasp_html(g, hand, obj, out / f"grasp_{g.rank}.html", parts=parts)
         print(f"renders: {out} (PNG + interactive HTML)")
     if extra["save"]:
         _save_new_labels(store, result, kw.get("labels"), kw.get("seed", 0))
