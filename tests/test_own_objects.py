@@ -86,3 +86,21 @@ def test_auto_labels_are_saved_and_found_by_the_next_plan(root, tmp_path):
     # without labels=..., a plan of the object reads its own latest labels
     labels, source = resolve_labels(store, load_stored_object(store, "my_u"))
     assert source == ref and len(labels) == store.manifest(ref).num_rows
+
+
+@pytest.mark.parametrize(
+    ("pairs", "expected"),
+    [
+        (("object=mug", "mass=0.3"), "apply to a mesh or URDF file imported on the way"),
+        (("object=no_such_thing",), "is not a library object, a stored object"),
+        (("object=my_u", "labels=transfer:nothing"), "'nothing' has no labels"),
+        (("object=my_u", "task=wrench:nothing"), "nothing"),
+        (("object=my_u", "hand=parallel_jaw", "grasp_type=power"), "needs a palm contact"),
+        (("object=my_u", "rank=coverage"), "rank=coverage needs a task"),
+    ],
+)
+def test_a_bad_own_object_request_is_one_line(root, capsys, pairs, expected):
+    assert main(["--root", str(root), "plan", *pairs, "render=0", "save=false"]) != 0
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("taskgrasp: error:") and len(err.splitlines()) == 1
+    assert expected in err
