@@ -99,9 +99,9 @@ def _resolve_task(store, task: str) -> str:
 def _save_new_labels(store, result, asked, seed: int) -> None:
     """Publish labels made for this plan (``labels=auto`` / ``transfer...``) as the next
     ``thumb_placements_<object>`` version, so later plans of the object find them."""
-    if not isinstance(asked, str) or not (asked == "auto" or asked.startswith("transfer")):
+    if not isinstance(asked, str) or not asked.startswith(("auto", "transfer")):
         return
-    method = "auto" if asked == "auto" else "transfer"
+    method = "auto" if asked.startswith("auto") else "transfer"
     manifest = publish_labels(store, result.labels, method=method,
                               config={"labels": result.config["labels"]}, seed=seed)  # fmt: skip
     print(f"saved {manifest.ref} ({manifest.num_rows} thumb labels, {result.config['labels']})")

@@ -135,6 +135,20 @@ def _rows_labels(store, obj, ref: str) -> ThumbLabels:
     return labels
 
 
+#: Automatic labels of ``labels=auto``: evenly spread over the reachable surface, so a few
+#: tens cover an object, and a thumb search over them stays within a minute or so per hand.
+AUTO_LABELS = 20
+
+
+def _auto_count(labels: str) -> int:
+    text = labels.partition(":")[2] or str(AUTO_LABELS)
+    if not text.isdigit() or int(text) < 1:
+        raise PlanningInputError(
+            f"labels={labels}: expected auto or auto:<n> with n >= 1 labels (e.g. auto:40)"
+        )
+    return int(text)
+
+
 def resolve_labels(
     store, obj, labels=None, *, labels_ref: str | None = None, seed: int = 0
 ) -> tuple[ThumbLabels, str]:
@@ -147,8 +161,9 @@ def resolve_labels(
     labels : ThumbLabels or str, optional
         ``None``: the library's labels of a library object (``labels_ref`` or the recipe's
         ``thumb_placements``), else the latest ``thumb_placements_<name>`` of an imported one;
-        ``"auto"``: automatic labels over the surface the thumb pad can touch
-        (:func:`~taskgrasp.models.objects.auto_labels.auto_labels`, seeded by ``seed``);
+        ``"auto"``: :data:`AUTO_LABELS` automatic labels over the surface the thumb pad can
+        touch, spread evenly (:func:`~taskgrasp.models.objects.auto_labels.auto_labels`,
+        seeded by ``seed``), ``"auto:<n>"`` for ``n`` of them;
         ``"transfer:<object>"`` (``"transfer"``: the best-matching labelled library object):
         carried from a labelled library object by shape matching
         (:func:`~taskgrasp.models.objects.label_transfer.transfer_labels`); any other string
@@ -179,8 +194,8 @@ def resolve_labels(
                 "shape matching, e.g. transfer:power_drill; plain 'transfer' picks the best "
                 "match) or labels=<thumb_placements ref>"
             )
-    if labels == "auto":
-        found = auto_labels(obj, np.random.default_rng(seed))
+    if labels == "auto" or labels.startswith("auto:"):
+        found = auto_labels(obj, np.random.default_rng(seed), n=_auto_count(labels))
         return found, f"auto ({len(found)}, seed {seed})"
     if labels == "transfer" or labels.startswith("transfer:"):
         return _transferred(store, obj, labels.partition(":")[2], labels_ref, seed)

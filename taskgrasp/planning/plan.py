@@ -654,10 +654,11 @@ def plan(
         in ``conf/dataset/``).
     labels : ThumbLabels or str, optional
         The thumb labels of the thumb planners: default the object's own (the library's, or
-        the latest ``thumb_placements_<name>`` of an imported object); ``auto``,
-        ``transfer:<library object>`` (``transfer`` = the best match), a dataset ref, or
-        labels given (:func:`~taskgrasp.planning.inputs.resolve_labels`). Labels off the
-        object's surface are refused.
+        the latest ``thumb_placements_<name>`` of an imported object); ``auto`` (20 evenly
+        spread automatic labels; ``auto:<n>`` for n), ``transfer:<library object>``
+        (``transfer`` = the best match), a dataset ref, or labels given
+        (:func:`~taskgrasp.planning.inputs.resolve_labels`). Labels off the object's surface
+        are refused.
     support : (normal, offset), optional
         A table under the object (object frame, see
         :func:`taskgrasp.planning.evaluate.table_support`): candidates reaching below it are
