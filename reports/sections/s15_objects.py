@@ -11,16 +11,18 @@ SECTIONS: tuple[Section, ...] = (
         text=(
             "SIMULATED grasps on imported meshes. Each mesh file is imported (the time is "
             "import_s; with a decomposition method, import_decompose_s is the import with the "
-            "convex decomposition), given automatic SYNTHETIC thumb labels drawn over its "
-            "whole surface (every object axis tangent to the surface allowed; not a person's "
-            "labels), and planned for each hand and grasp type with the thumb-constrained "
-            "coarse-to-fine planner (max_labels labels, no task, ranked by epsilon). success = "
-            "a force-closure grasp was found; epsilon = the best one's L1 epsilon (mu 0.9, 8 "
-            "edges); evaluations = candidates evaluated; seconds = wall time of the plan. The "
-            "default run is a small subset (3 scans, Barrett power and precision, 4 labels); "
+            "convex decomposition), given automatic SYNTHETIC thumb labels (auto_labels: "
+            "where the thumb pad can touch, evenly spread; not a person's labels), and planned "
+            "for each hand and grasp type through plan(): the thumb-constrained coarse-to-fine "
+            "planner on max_labels of them (it widens before giving up), the parallel jaw's "
+            "antipodal planner, for the config's task (a wrench specification, SPECIFIED: "
+            "the tool's weight over tilts up to 45 degrees by default), ranked by coverage. "
+            "success = a force-closure grasp was found; epsilon = the best one's L1 epsilon "
+            "(mu 0.9, 8 edges); evaluations = candidates evaluated; seconds = wall time of the "
+            "plan. The default run is a small subset (3 scans, Barrett power and precision); "
             "`taskgrasp run benchmark_objects full=true` plans every scan with the Barrett and "
-            "Shadow hands (power, precision) and the parallel jaw (a row 'not planned' names "
-            "what this taskgrasp lacks). Masses: the published YCB masses (MODELS.md) where the "
+            "Shadow hands (power, precision) and the parallel jaw (a row 'not planned' says "
+            "why the planner refused). Masses: the published YCB masses (MODELS.md) where the "
             "scan is a YCB object, else 1000 kg/m^3 x volume (mass_source). The scans are "
             "OCRTOC collision meshes (V-HACD parts, MIT); where they are absent the run uses "
             "library objects exported to OBJ (source library_export: procedural, not scans). "
@@ -42,8 +44,12 @@ SECTIONS: tuple[Section, ...] = (
             ("success_rate_barrett_precision", "Barrett precision: share of objects planned"),
             ("success_rate_shadow_power", "Shadow power: share of objects planned"),
             ("success_rate_shadow_precision", "Shadow precision: share of objects planned"),
+            ("success_rate_parallel_jaw_precision", "Parallel jaw: share of objects planned"),
             ("seconds_max_barrett_power", "Barrett power: slowest plan, s"),
             ("seconds_max_barrett_precision", "Barrett precision: slowest plan, s"),
+            ("seconds_max_shadow_power", "Shadow power: slowest plan, s"),
+            ("seconds_max_shadow_precision", "Shadow precision: slowest plan, s"),
+            ("seconds_max_parallel_jaw_precision", "Parallel jaw: slowest plan, s"),
         ),
     ),
 )
