@@ -23,7 +23,6 @@ from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import Version
 from taskgrasp.data.schemas import GRASPS
 from taskgrasp.models.hands import HANDS
-from taskgrasp.models.objects import OBJECTS, get_object
 
 from .thumb import PlanningInputError
 
@@ -77,18 +76,15 @@ def _joint_names(hand_model_name: str, cache: dict) -> list[str]:
 
 
 def _plan_object(result, obj):
-    """The ObjectModel a plan used: ``obj``, else ``result.obj``, else the library's."""
-    obj = obj if obj is not None else getattr(result, "obj", None)
-    if obj is not None:
-        return obj
-    imported = result.config.get("mesh_path") or result.config.get("mesh_digest")
-    if result.object in OBJECTS and not imported:  # never a library object for an imported one
-        return get_object(result.object)
-    what = "an imported mesh" if imported else "not a library object"
-    raise PlanningInputError(
-        f"grasps of {result.object!r}: {what}, so the grasps dataset cannot tell which mesh "
-        "they were planned on; pass obj=<the ObjectModel> to save_grasps"
-    )
+    """The ObjectModel a plan used: ``obj``, else ``result.obj`` (plan() always sets it)."""
+    obj = obj if obj is not None else result.obj
+    if obj is None:
+        raise PlanningInputError(
+            f"grasps of {result.object!r}: the plan result carries no object model, so the "
+            "grasps dataset cannot tell which mesh they were planned on; pass obj=<the "
+            "ObjectModel> to save_grasps"
+        )
+    return obj
 
 
 def grasps_table(results, objects=None) -> pa.Table:

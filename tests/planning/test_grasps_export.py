@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 
@@ -157,10 +158,10 @@ def test_library_objects_record_their_library_name_and_design_frame(tmp_path):
     np.testing.assert_array_equal(T, get_object("sphere").T_design_object)
 
 
-def test_an_imported_plan_without_its_model_is_refused(box_plan, tmp_path):
+def test_a_plan_without_its_model_is_refused(box_plan, tmp_path):
     _, result = box_plan
     with pytest.raises(PlanningInputError, match="pass obj=<the ObjectModel>"):
-        save_grasps(DatasetStore(tmp_path), result)
+        save_grasps(DatasetStore(tmp_path), dataclasses.replace(result, obj=None))
 
 
 def _old_version(store):

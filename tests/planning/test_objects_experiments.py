@@ -19,7 +19,7 @@ from taskgrasp.planning.batch import library_meshes
 pytestmark = pytest.mark.slow
 OCRTOC = paths.project_root().parent / "shared" / "meshes" / "ocrtoc"
 SPECS = ("specs=[{hand: barrett, grasp_type: precision, planner: thumb_refine},"
-         "{hand: parallel_jaw, grasp_type: null, planner: antipodal}]")  # fmt: skip
+         "{hand: parallel_jaw, grasp_type: precision, planner: antipodal}]")  # fmt: skip
 
 
 def _runs(name):
@@ -58,16 +58,18 @@ def test_benchmark_objects_falls_back_to_library_meshes_and_is_reproducible(expe
     assert (planned["status"] == "ok").all() and planned["success"].all()
     assert (planned["epsilon"] > 0).all() and (planned["evaluations"] > 0).all()
     jaw = table[table["hand"] == "parallel_jaw"]
-    assert jaw["status"].str.startswith("not planned").all() and jaw["success"].isna().all()
+    assert (jaw["planner"] == "antipodal").all() and (jaw["status"] == "ok").all()
+    # the jaw opens 85 mm: the box's 40 mm side fits between its pads, the 80 mm sphere not
+    assert jaw.set_index("object")["success"].to_dict() == {"box": True, "sphere": False}
     m = run.data.metrics
     assert m["success_rate_barrett_precision"] == 1.0 and m["objects"] == 2
-    assert m["plans_not_available"] == 2
+    assert m["success_rate_parallel_jaw_precision"] == 0.5 and m["plans_not_available"] == 0
     # the same import, labels and plan in this process give the same numbers (seeded)
     files = library_meshes(["sphere"], experiment.root / "again")
     _, model, labels = import_row("sphere", files["sphere"], "library_export", masses={},
                                   decompose=None, labels_n=12, seed=0)  # fmt: skip
     spec = {"hand": "barrett", "grasp_type": "precision", "planner": "thumb_refine"}
-    row, _ = plan_spec(model, spec, labels, max_labels=2, seed=0)
+    row, _ = plan_spec(model, spec, labels, max_labels=2, seed=0, task="wrench:lift_hold")
     logged = planned[planned["object"] == "sphere"].iloc[0]
     assert row["evaluations"] == logged["evaluations"]
     assert row["epsilon"] == pytest.approx(logged["epsilon"], rel=1e-9)

@@ -7,12 +7,13 @@ import pytest
 
 from taskgrasp.cli import main
 from taskgrasp.data.store import DatasetStore
-from taskgrasp.models.objects import get_object
+from taskgrasp.models.objects import UnknownObjectError, get_object
 from taskgrasp.planning import PlanningInputError, plan
 from taskgrasp.planning.dataset import save_grasps
 from taskgrasp.planning.evaluate import Evaluation, TaskWrenches
 from taskgrasp.planning.select import rank
 from taskgrasp.sim.contacts import Contacts
+from taskgrasp.tasks.mapping import TaskToolMismatchError
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +87,7 @@ def test_grasps_dataset_round_trip_and_next_version(store, sphere_plan):
 
 
 def test_plan_rejects_bad_names(store):
-    with pytest.raises(PlanningInputError, match="objects: banana"):
+    with pytest.raises(UnknownObjectError, match="library: banana"):
         plan("mugg", store=store)
     with pytest.raises(PlanningInputError, match="hands: barrett, shadow"):
         plan("mug", "robotiq", store=store)
@@ -94,14 +95,16 @@ def test_plan_rejects_bad_names(store):
         plan("mug", planner="magic", store=store)
     with pytest.raises(PlanningInputError, match="human types"):
         plan("mug", grasp_type="big_wrap", store=store)
-    with pytest.raises(PlanningInputError, match="needs the motion effort"):
+    with pytest.raises(PlanningInputError, match="rank=serial needs a task"):
         plan("mug", rank="serial", store=store)  # refused before any search
+    with pytest.raises(PlanningInputError, match="needs the motion effort"):
+        plan("mug", task="mug_lift_pour", rank="serial", store=store)
 
 
 @pytest.mark.parametrize(
     "pairs, message",
     [
-        (["object=mugg"], "objects: banana"),
+        (["object=mugg"], "library: banana"),
         (["object=mug", "hand=robo"], "hands: barrett, shadow"),
         (["object=mug", "colour=red"], "unknown key 'colour'"),
         (["mug"], "expected key=value"),
@@ -158,7 +161,7 @@ def test_plan_with_a_task_scores_coverage_and_names_bad_tasks(task_store, capsys
     assert g.coverage == pytest.approx(coverage_curve(gws, task.required)(task.k0))
     covs = [x.coverage for x in r.grasps]
     assert covs == sorted(covs, reverse=True)
-    with pytest.raises(PlanningInputError, match="demonstrated with 'computer_mouse'"):
+    with pytest.raises(TaskToolMismatchError, match="task_from=computer_mouse"):
         plan("mug", task="mouse_sliding", store=task_store)
     code = main(["--root", str(task_store.root), "plan", "object=mug", "task=pour"])
     err = capsys.readouterr().err.strip()
