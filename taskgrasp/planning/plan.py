@@ -400,14 +400,10 @@ def resolve_inputs(
     robot_type = resolve_type(grasp_type)
     if f_max is None:
         f_max = float((model.extra or {}).get("f_max", np.inf))
-    wrenches = (
-        load_task(
-            store, task, obj, f_max=f_max, n=twc_samples, seed=seed, ref=twc_ref,
-            task_from=task_from,
-        )  # fmt: skip
-        if task
-        else None
-    )
+    wrenches = None
+    if task:
+        wrenches = load_task(store, task, obj, f_max=f_max, n=twc_samples, seed=seed,
+                             ref=twc_ref, task_from=task_from)  # fmt: skip
     grid = grid if grid is not None else default_grid(hand)
     found, source = None, ""
     if planner in THUMB_PLANNERS:
