@@ -28,11 +28,7 @@ test: $(STAMP)
 # The main job on the embedded defaults: build the default datasets (or verify them when
 # they exist), run the default experiments, then rebuild the report from the MLflow runs.
 reproduce: $(STAMP)
-	$(BIN)/taskgrasp datasets build glove_trajectories --exist-ok
-	$(BIN)/taskgrasp datasets build object_set --exist-ok
-	$(BIN)/taskgrasp datasets build thumb_placements --exist-ok
-	$(BIN)/taskgrasp datasets build twc --exist-ok
-	$(BIN)/taskgrasp datasets build tms --exist-ok
+	$(BIN)/taskgrasp datasets build glove_trajectories object_set thumb_placements twc tms --exist-ok
 	$(BIN)/taskgrasp run glove_summary
 	$(BIN)/taskgrasp run benchmark_datasets
 	$(BIN)/taskgrasp run coverage_curves

@@ -116,11 +116,25 @@ def cmd_verify(args) -> int:
 
 
 def cmd_build(args) -> int:
-    recipe = load_recipe(args.name, args.version, args.overrides)
+    names = [item for item in args.items if "=" not in item]
+    overrides = [item for item in args.items if "=" in item]
+    if not names:
+        raise UsageError("name the recipe to build, e.g. taskgrasp datasets build twc")
+    if len(names) > 1 and (overrides or args.version):
+        raise UsageError(
+            f"--version and KEY=VALUE overrides apply to one recipe; build {', '.join(names)} "
+            "one at a time to change them"
+        )
     store = _store(args)
+    for name in names:  # one process: twc and tms share one simulation (same seed and params)
+        _build_one(store, load_recipe(name, args.version, overrides), args.exist_ok)
+    return 0
+
+
+def _build_one(store: DatasetStore, recipe, exist_ok: bool) -> None:
     ref = f"{recipe.name}@{recipe.version}"
     exists = recipe.version in {str(v) for v in store.versions(recipe.name)}
-    if exists and args.exist_ok:
+    if exists and exist_ok:
         manifest = store.verify(ref)
         p = manifest.provenance
         same = (p.generator, p.config, p.seed) == (recipe.builder, recipe.params, recipe.seed)
@@ -130,7 +144,7 @@ def cmd_build(args) -> int:
                 f"{p.seed}, config {p.config}); give the new recipe a new --version"
             )
         print(f"{ref}: up to date and verified (digest {manifest.digest[:12]})")
-        return 0
+        return
     if exists:
         raise DatasetExistsError(
             f"{ref} already exists; versions are immutable. Build a new version with "
@@ -143,7 +157,6 @@ def cmd_build(args) -> int:
         f"source {manifest.provenance.source}, digest {manifest.digest} "
         f"in {time.perf_counter() - start:.1f} s"
     )
-    return 0
 
 
 def _column_list(text: str | None) -> tuple[str, ...] | tuple[int, ...] | None:
@@ -339,8 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
     verify = ds.add_parser("verify", help="check every checksum and the schema of a version")
     verify.add_argument("ref", metavar="NAME@VERSION")
     verify.set_defaults(func=cmd_verify)
-    build = ds.add_parser("build", help="build a version from its recipe in conf/dataset/")
-    build.add_argument("name")
+    build = ds.add_parser("build", help="build versions from their recipes in conf/dataset/")
     build.add_argument("--version", help="build this version instead of the recipe's")
     build.add_argument(
         "--exist-ok",
@@ -348,10 +360,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="if the version exists and was built from this recipe, verify it and succeed",
     )
     build.add_argument(
-        "overrides",
-        nargs="*",
-        metavar="KEY=VALUE",
-        help="recipe overrides, e.g. params.n_trials=3 seed=7",
+        "items",
+        nargs="+",
+        metavar="NAME|KEY=VALUE",
+        help="recipe names (several build in one process: twc tms simulate once), then "
+        "overrides of a single recipe, e.g. twc params.trials=3 seed=7",
     )
     build.set_defaults(func=cmd_build)
 
@@ -460,7 +473,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``taskgrasp`` command; returns the exit code."""
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
+    # recipe overrides may follow --version / --exist-ok (argparse stops the positionals there)
+    if extra and hasattr(args, "items") and all("=" in e and not e.startswith("-") for e in extra):
+        args.items += extra
+    elif extra:
+        parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         return args.func(args)
     except (UsageError, DatasetError, ValueError) as err:
