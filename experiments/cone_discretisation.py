@@ -35,6 +35,8 @@ from omegaconf import DictConfig, OmegaConf
 from experiments._tracking import tracked_run
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
+from taskgrasp.execution.runs import run_jobs
+from taskgrasp.models.objects import get_object
 
 CRITERIA = ("epsilon", "coverage")
 BASE = "base"
@@ -123,6 +125,20 @@ def _plan(task, tcfg, cfg, store):
             return r, good, grasp_type, notes
         notes.append(f"{task}: no force-closure {grasp_type} grasp in {r.n_evaluations} candidates")
     return r, [], None, notes
+
+
+def _task_job(job):
+    """Worker: plan task ``job = (task, cfg)`` and study its cones.
+
+    Returns ``(notes, grasp type, candidates, study or None, seconds by stage)``.
+    """
+    task, cfg = job
+    tcfg, timings = cfg.tasks[task], {"plan": 0.0, "rescore": 0.0, "reference": 0.0}
+    t = time.perf_counter()
+    r, good, grasp_type, why = _plan(task, tcfg, cfg, DatasetStore(paths.datasets_root()))
+    timings["plan"] += time.perf_counter() - t
+    res = study_task(good, get_object(tcfg.object), r.task_wrenches, cfg, timings) if good else None
+    return why, grasp_type, r.n_evaluations, res, timings
 
 
 def _score(good, obj, tw, m, phase_deg, mu):
@@ -348,8 +364,6 @@ def _metrics(rank_rows, change_rows, pick_rows, reproduced, m0) -> dict:
 @hydra.main(config_path="../conf", config_name="experiment/cone_discretisation",
             version_base="1.3")  # fmt: skip
 def main(cfg: DictConfig) -> None:
-    from taskgrasp.models.objects import get_object
-
     _check_version(cfg)
     t_start = time.perf_counter()
     with tracked_run(cfg) as run:
@@ -361,16 +375,16 @@ def main(cfg: DictConfig) -> None:
         timings = {"plan": 0.0, "rescore": 0.0, "reference": 0.0}
         reproduced = 0.0
         m0 = int(cfg.cone.m)
-        for task in _tasks(cfg, present, notes):
+        tasks = _tasks(cfg, present, notes)
+        # the tasks are independent: `planner.workers` processes plan and score them side by side
+        done = run_jobs(_task_job, [(task, cfg) for task in tasks], int(cfg.planner.workers))
+        for task, (why, grasp_type, n_evaluations, res, spent) in zip(tasks, done, strict=True):
             tcfg = cfg.tasks[task]
-            t = time.perf_counter()
-            r, good, grasp_type, why = _plan(task, tcfg, cfg, store)
-            timings["plan"] += time.perf_counter() - t
             notes += why
-            if not good:
+            for key, seconds in spent.items():
+                timings[key] += seconds
+            if res is None:
                 continue
-            obj = get_object(tcfg.object)
-            res = study_task(good, obj, r.task_wrenches, cfg, timings)
             reproduced = max(reproduced, res["reproduced"])
             info = dict(task=task, object=tcfg.object, grasp_type=grasp_type or "unconstrained")
             rank_rows += [dict(**info, **row) for row in res["rows"]]
@@ -381,8 +395,8 @@ def main(cfg: DictConfig) -> None:
             res["coarse"] = [variant_name(m0, ph) for ph in cfg.cone.phases_deg]
             res["fine"] = [variant_name(m, 0) for m in cfg.cone.fine_m]
             panels[task] = res
-            print(f"{task}: {r.n_evaluations} candidates, {len(good)} force closure, pool "
-                  f"{len(res['pool'])}, {time.perf_counter() - t:.1f} s", flush=True)  # fmt: skip
+            print(f"{task}: {n_evaluations} candidates, {len(res['base'])} force closure, pool "
+                  f"{len(res['pool'])}, {sum(spent.values()):.1f} s", flush=True)  # fmt: skip
         rank_df, change_df, pick_df = map(pd.DataFrame, (rank_rows, change_rows, pick_rows))
         run.log_table(rank_df, "rank_changes")
         run.log_table(change_df, "epsilon_change")

@@ -24,6 +24,7 @@ from omegaconf import DictConfig, OmegaConf
 from experiments._tracking import tracked_run
 from taskgrasp import paths
 from taskgrasp.data.store import DatasetStore
+from taskgrasp.execution.runs import run_jobs
 
 #: Which task of the dissertation each of its figures shows (for the comparison column).
 _FIGURES = {
@@ -181,6 +182,12 @@ def _plan_task(task, tcfg, cfg, store):
     return r, [], None, notes
 
 
+def _plan_job(job):
+    """Worker: ``_plan_task`` of ``job = (task, cfg)`` on the project's dataset store."""
+    task, cfg = job
+    return _plan_task(task, cfg.tasks[task], cfg, DatasetStore(paths.datasets_root()))
+
+
 def _row(task, obj_name, grasp_type, which, e, curve, covered, k0, source, cfg):
     m = e.meta
     k_pub = cfg.dissertation.k.get(task)
@@ -293,13 +300,17 @@ def _compare(cfg, store, manifest, source):
             f"configured: {', '.join(cfg.tasks)}"
         )
     chosen = list(cfg.run_tasks or cfg.tasks)
+    runnable = [t for t in chosen if t in present]
+    # the tasks' plans are independent: `planner.workers` processes plan them side by side
+    jobs = [(t, cfg) for t in runnable]
+    planned = dict(zip(runnable, run_jobs(_plan_job, jobs, int(cfg.planner.workers)), strict=True))
     for task in chosen:
         tcfg = cfg.tasks[task]
         if task not in present:
             notes.append(f"{task}: not in {manifest.ref} (skipped)")
             print(f"note: {notes[-1]}")
             continue
-        r, good, grasp_type, why = _plan_task(task, tcfg, cfg, store)
+        r, good, grasp_type, why = planned[task]
         notes += why
         for n in why:
             print(f"note: {n}")

@@ -20,6 +20,7 @@ planner:
   max_labels: 8          # labels per object, evenly spread (null = all)
   twc_samples: 500       # task wrenches kept (seeded random down-sampling)
   n_jobs: 1
+  workers: 2             # processes planning and scoring the tasks side by side (1 = here)
   seed: 0
 cone:
   mu: 0.9                # planning friction (dissertation 6.4.2)

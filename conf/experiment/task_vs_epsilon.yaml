@@ -21,6 +21,7 @@ planner:
   max_labels: 8          # labels per object, evenly spread (null = all: the full search)
   twc_samples: 500       # task wrenches kept (seeded random down-sampling)
   n_jobs: 1              # processes of thumb_grid's first stage
+  workers: 2             # processes planning the tasks side by side (1 = in this process)
   seed: 0
 # Tasks of the twc dataset and the tool they were demonstrated with; grasp_types are tried in
 # order until one gives a force-closure grasp (Table 3 robot types; null = unconstrained).

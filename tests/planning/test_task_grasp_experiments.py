@@ -218,3 +218,23 @@ def test_task_vs_epsilon_and_uncertainty_run_end_to_end(experiment, tmp_path):
     assert "## Task coverage vs epsilon as the grasp criterion" in markdown
     assert "## Robustness of planned precision grasps to perception errors" in markdown
     assert "| bulb_screwing" in markdown and "| sphere" in markdown
+
+
+@pytest.mark.slow
+def test_task_vs_epsilon_plans_tasks_in_parallel_with_the_serial_result(experiment):
+    _tiny_labels(experiment.store, ["light_bulb", "computer_mouse"])
+    _tiny_task_store(experiment.store, ["bulb_screwing", "mouse_sliding"])
+    tables = []
+    for workers in (1, 2):
+        experiment(
+            "task_vs_epsilon", "run_tasks=[bulb_screwing,mouse_sliding]",
+            "planner.max_labels=2", "planner.step_deg=15", "selection.tasks=[]",
+            f"planner.workers={workers}",
+        )  # fmt: skip
+        runs = mlflow.search_runs(experiment_names=["task_vs_epsilon"], output_format="list")
+        client = mlflow.MlflowClient(experiment.uri)
+        newest = max(runs, key=lambda r: r.info.start_time)
+        tables.append(_csv(client, newest, "tables/q_vs_epsilon.csv"))
+    serial, parallel = tables
+    assert set(serial.task) == {"bulb_screwing", "mouse_sliding"}
+    pd.testing.assert_frame_equal(serial, parallel)
