@@ -49,10 +49,16 @@ def _inv(T) -> np.ndarray:
     return out
 
 
+def clamp(x: float, lo: float, hi: float) -> float:
+    """``numpy.clip`` of one number (the same value; numpy's is ~15x slower on scalars, and
+    the drives clamp once per joint and physics step)."""
+    return min(max(x, lo), hi)
+
+
 def _angle(R) -> float:
-    return float(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)))
+    return float(np.arccos(clamp((R[0, 0] + R[1, 1] + R[2, 2] - 1.0) / 2.0, -1.0, 1.0)))
 
 
 def _mj(u):
-    u = np.clip(u, 0.0, 1.0)
+    u = clamp(u, 0.0, 1.0) if np.ndim(u) == 0 else np.clip(u, 0.0, 1.0)
     return u**3 * (10 - 15 * u + 6 * u**2)

@@ -10,7 +10,7 @@ import numpy as np
 
 from taskgrasp.sim.autograsp import hand_chains
 
-from ._pose import _pb
+from ._pose import _pb, clamp
 from .types import GRAVITY, ExecutionInputError
 
 
@@ -315,8 +315,8 @@ class _BarrettDrive(_JointDrive):
             self._release(f)  # TorqueSwitch breakaway
             f.hold = float(q_p)
         self._hold_proximal(f, q_p)
-        d_target = np.clip(self.coupling * m + f.offset, hand.lower[f.distal],
-                           hand.upper[f.distal])  # fmt: skip
+        d_target = clamp(self.coupling * m + f.offset, hand.lower[f.distal],
+                         hand.upper[f.distal])  # fmt: skip
         self._position(f.distal, d_target, self.lim.distal)
 
     def _hold_proximal(self, f: _Finger, q_p) -> None:

@@ -148,7 +148,8 @@ class _WristTurn:
 
     def update(self, R) -> None:
         if self.R_prev is not None:
-            self.total += Rotation.from_matrix(R @ self.R_prev.T).as_rotvec()
+            step = Rotation.from_matrix(R @ self.R_prev.T, assume_valid=True)  # pybullet's R
+            self.total += step.as_rotvec()
             self.max_angle = max(self.max_angle, float(np.linalg.norm(self.total)))
         self.R_prev = np.array(R, float)
 

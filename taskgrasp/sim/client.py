@@ -98,7 +98,8 @@ class LoadedHand:
         """Place the hand's base frame at ``T_object_base`` (4, 4) (object frame = world)."""
         pb = _pb()
         T = np.asarray(T_object_base, float) @ self.T_base_inertial
-        quat = Rotation.from_matrix(T[:3, :3]).as_quat()  # x, y, z, w
+        # a product of rotations: valid as it is (scipy's check is ~4x the conversion)
+        quat = Rotation.from_matrix(T[:3, :3], assume_valid=True).as_quat()  # x, y, z, w
         pb.resetBasePositionAndOrientation(self.body, T[:3, 3], quat, physicsClientId=self.cid)
 
     def set_q(self, q, joints=None) -> None:
