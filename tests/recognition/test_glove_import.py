@@ -221,9 +221,9 @@ BAD_FILES = {
     "header_only": (_header() + "\n", "no data rows"),
     "too_few_columns": (
         ",".join(GLOVE_SENSORS[:13]) + ("\n" + ",".join(["1"] * 13)) * 2,
-        "expected 14",
+        "but the first file has",
     ),
-    "ragged_row": (_header() + "\n" + _row() + "\n" + _row() + ",5\n", "well-formed CSV"),
+    "ragged_row": (_header() + "\n" + _row() + "\n" + _row() + ",5\n", "different number of fields"),
     "nan_value": (
         _header() + "\n" + _row() + "\n" + _row().replace("100", "NaN", 1) + "\n",
         "missing value",
@@ -232,7 +232,7 @@ BAD_FILES = {
         _header() + "\n" + _row() + "\n" + _row().replace("100", "abc", 1) + "\n",
         "non-numeric",
     ),
-    "out_of_range": (_header() + "\n" + _row() + "\n" + _row("5000") + "\n", "outside raw_range"),
+    "out_of_range": (_header() + "\n" + _row() + "\n" + _row("5000") + "\n", "outside the raw range"),
     "one_frame": (_header() + "\n" + _row() + "\n", "at least 2 frames"),
 }
 
@@ -270,11 +270,12 @@ def test_undecodable_and_label_and_time_problems_are_skipped(tmp_path):
     reasons = dict((p.name, r) for p, r in result.skipped)
     assert "binary.csv" in reasons["binary.csv"] and "UTF-8" in reasons["binary.csv"]
     assert "did you mean 'small_wrap'" in reasons["typo.csv"]
-    assert "grasp-type sub-folder" in reasons["top_level.csv"]
+    assert "class sub-folder" in reasons["top_level.csv"]
     with_time = import_glove_csv(tmp_path, options)
     assert [p.name for p in with_time.imported] == ["timed.csv"]
     reasons = dict((p.name, r) for p, r in with_time.skipped)
-    assert "strictly increasing" in reasons["backwards.csv"]
+    assert "resets or goes back" in reasons["backwards.csv"]
+    assert "--time-resets split" in reasons["backwards.csv"]
     assert "data row 4" in reasons["backwards.csv"]
     assert "no column 't'" in reasons["s01_pen_t02.csv"]
 
@@ -286,15 +287,16 @@ def test_reject_mode_raises_naming_the_file(tmp_path):
     with pytest.raises(GloveImportError, match=re.escape("s09_coin_t01.csv")) as info:
         import_glove_csv(tmp_path, GloveCsvOptions(raw_range=(0, 4095), on_error="reject"))
     assert info.value.path == bad
-    assert "outside raw_range (0, 4095)" in str(info.value)
-    assert "on_error='skip'" in str(info.value)
+    assert "outside the raw range (0, 4095)" in str(info.value)
+    assert "--on-error skip" not in str(info.value)  # a value problem: the fix is the range
+    assert "--raw-range" in str(info.value) and "(a problem of this file)" in str(info.value)
     assert isinstance(info.value, ValueError)
 
 
 def test_nothing_imported_is_an_error(tmp_path):
     (tmp_path / "tripod").mkdir()
     (tmp_path / "tripod" / "a.csv").write_text("")
-    with pytest.raises(GloveImportError, match="no glove CSV .* could be imported"):
+    with pytest.raises(GloveImportError, match="no glove file .* could be imported"):
         import_glove_csv(tmp_path, GloveCsvOptions(on_error="skip"))
     with pytest.raises(GloveImportError, match="no files matching"):
         import_glove_csv(tmp_path / "tripod", GloveCsvOptions(file_glob="*.tsv"))
@@ -371,20 +373,26 @@ def test_round_trip_of_synthetic_data_through_raw_csv(tmp_path):
 @pytest.mark.parametrize(
     ("kwargs", "needle"),
     [
-        ({"label_from": "path"}, "label_from"),
-        ({"on_error": "ignore"}, "on_error"),
-        ({"sensor_columns": ["a"] * 3}, "exactly 14"),
+        ({"label_from": "path"}, "--label-from"),
+        ({"on_error": "ignore"}, "--on-error"),
+        ({"label_kind": "tool"}, "--label-kind: must be one of grasp_type, object"),
+        ({"time_resets": "wrap"}, "--time-resets"),
+        ({"sensor_columns": ["a"] * 3}, "--sensor-columns: lists a column twice"),
+        ({"imu_columns": ["a", "b", "c"]}, "four columns (w, x, y, z) per IMU"),
+        ({"columns": ["a", "b", "a"]}, "--columns: names ['a'] more than once"),
+        ({"session_from": "folder:x"}, "--session-from: folder:K"),
+        ({"session_from": "path:x"}, "--session-from: must be folder:K"),
         ({"sensor_columns": list(range(13)) + ["x"]}, "not a mix"),
         ({"sensor_columns": [0] * 14}, "twice"),
         ({"sensor_columns": list(range(-1, 13))}, "int >= 0"),
-        ({"raw_range": (4095, 0)}, "lo < hi"),
-        ({"rate_hz": 0}, "rate_hz"),
-        ({"time_scale_s": -1.0}, "time_scale_s"),
-        ({"label_from": "filename"}, "filename_pattern"),
+        ({"raw_range": (4095, 0)}, "--raw-range: must be LO HI with LO < HI"),
+        ({"rate_hz": 0}, "--rate-hz"),
+        ({"time_scale_s": -1.0}, "--time-scale-s"),
+        ({"label_from": "filename"}, "--filename-pattern: is needed"),
         ({"label_from": "filename", "filename_pattern": r"(?P<subject>\w+)\.csv"}, "grasp_type"),
         ({"filename_pattern": r"(?P<subject>\w+"}, "not a valid regular expression"),
         ({"filename_pattern": r"(?P<hand>\w+)\.csv"}, "unknown named groups"),
-        ({"allowed_grasp_types": ()}, "allowed_grasp_types"),
+        ({"allowed_grasp_types": ()}, "--allowed-grasp-types"),
     ],
 )
 def test_options_reject_bad_values(kwargs, needle):
