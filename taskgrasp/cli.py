@@ -25,7 +25,11 @@ from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.objects.cli import add_objects_parser
 from taskgrasp.planning.cli import add_plan_parser
 from taskgrasp.planning.grasps_cli import add_grasps_parser
-from taskgrasp.recognition.glove_import import GloveCsvOptions, import_glove_csv
+from taskgrasp.recognition.glove_import import (
+    DEFAULT_FILE_GLOB,
+    GloveCsvOptions,
+    import_glove_csv,
+)
 from taskgrasp.sim import vhacd as _vhacd  # noqa: F401  (registers decompose="vhacd")
 from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
 
@@ -154,10 +158,151 @@ def _column_list(text: str | None) -> tuple[str, ...] | tuple[int, ...] | None:
     return tuple(int(c) for c in items) if all(c.isdigit() for c in items) else tuple(items)
 
 
+def _glove_column(text: str | None) -> str | int | None:
+    """One column: a name, or a 0-based position."""
+    if text is None:
+        return None
+    text = text.strip()
+    return int(text) if text.isdigit() else text
+
+
+def _glove_columns(text: str | None, flag: str) -> tuple[str, ...] | tuple[int, ...] | None:
+    """``"a,b"`` -> names; ``"0,1,5-7"`` -> 0-based positions 0, 1, 5, 6, 7; None stays None."""
+    if not text:
+        return None
+    items = [c.strip() for c in text.split(",") if c.strip()]
+    if not all(c.replace("-", "").isdigit() for c in items):
+        return tuple(items)
+    positions: list[int] = []
+    for item in items:
+        lo, _, hi = item.partition("-")
+        if hi and int(hi) < int(lo):
+            raise UsageError(f"{flag}: the range {item!r} runs backwards; write LO-HI")
+        positions.extend(range(int(lo), int(hi or lo) + 1))
+    return tuple(positions)
+
+
+def _sensor_groups(text: str | None) -> dict[str, tuple[str, ...]]:
+    """``"bend=a,b;pressure=c"`` -> {"bend": ("a", "b"), "pressure": ("c",)}."""
+    groups = {}
+    for part in (text or "").split(";"):
+        if not part.strip():
+            continue
+        name, sep, members = part.partition("=")
+        if not sep or not name.strip() or not members.strip():
+            raise UsageError(
+                f"--sensor-groups: write GROUP=SENSOR,SENSOR;GROUP=...; got {part.strip()!r}"
+            )
+        groups[name.strip()] = tuple(m.strip() for m in members.split(",") if m.strip())
+    return groups
+
+
+_TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
+
+
+def _time_scale(args) -> float:
+    if args.time_unit is not None and args.time_scale_s is not None:
+        if abs(_TIME_UNITS[args.time_unit] - args.time_scale_s) > 1e-15:
+            raise UsageError(
+                f"--time-unit {args.time_unit} and --time-scale-s {args.time_scale_s:g} "
+                "disagree; give one of them"
+            )
+    if args.time_scale_s is not None:
+        return args.time_scale_s
+    return _TIME_UNITS[args.time_unit or "s"]
+
+
+def _glove_options(args) -> GloveCsvOptions:
+    """The GloveCsvOptions of an ``import-glove`` command line."""
+    extra = {}
+    if args.allowed_grasp_types:
+        extra["allowed_grasp_types"] = tuple(
+            t.strip() for t in args.allowed_grasp_types.split(",") if t.strip()
+        )
+    return GloveCsvOptions(
+        label_from=args.label_from,
+        label_kind=args.label_kind,
+        label_column=_glove_column(args.label_column),
+        has_header=args.has_header,
+        columns=tuple(c.strip() for c in args.columns.split(",")) if args.columns else None,
+        sensor_columns=_glove_columns(args.sensor_columns, "--sensor-columns"),
+        sensor_groups=_sensor_groups(args.sensor_groups),
+        imu_columns=_glove_columns(args.imu_columns, "--imu-columns"),
+        imu_names=tuple(n.strip() for n in args.imu_names.split(",")) if args.imu_names else None,
+        raw_range=tuple(args.raw_range) if args.raw_range else None,
+        time_column=_glove_column(args.time_column),
+        counter_column=_glove_column(args.counter_column),
+        time_scale_s=_time_scale(args),
+        time_resets=args.time_resets,
+        input_rate_hz=args.input_rate_hz,
+        rate_hz=None if args.keep_rate else args.rate_hz,
+        max_gap_s=args.max_gap_s,
+        subject_from=args.subject_from,
+        session_from=args.session_from,
+        subject_column=_glove_column(args.subject_column),
+        object_column=_glove_column(args.object_column),
+        trial_column=_glove_column(args.trial_column),
+        filename_pattern=args.filename_pattern,
+        default_subject=args.default_subject,
+        default_session=args.default_session,
+        default_object=args.default_object,
+        on_error=args.on_error,
+        file_glob=args.file_glob,
+        delimiter=args.delimiter,
+        **extra,
+    )
+
+
+def _gap_lines(result, folder: Path) -> list[str]:
+    """One line per imported file with gaps, lost packets or split runs."""
+    lines = []
+    for r in result.reports:
+        if r.gaps or r.lost_packets or r.runs > 1:
+            lines.append(
+                f"{r.path.relative_to(folder).as_posix()}: {r.lines} lines, {r.gaps} gaps "
+                f"(longest step {r.longest_gap_s:.3g} s, interpolated), {r.lost_packets} lost "
+                f"packets, {r.runs} run(s)"
+            )
+    return lines
+
+
+def _glove_card(args, folder: Path, result) -> str:
+    """The default dataset card of an imported glove dataset."""
+    layout = result.layout
+    synthetic = args.source == "synthetic"
+    table = result.table
+    sessions = (
+        sorted(set(table.column("session").to_pylist())) if "session" in table.schema.names else []
+    )
+    label = table.column(layout.label_kind).to_pylist()
+    lines = [
+        f"# {args.name}",
+        "",
+        ("**SYNTHETIC data (a generated fixture), not a recording.** " if synthetic else "")
+        + f"Glove recordings imported from {folder.resolve()} ({len(result.imported)} files, "
+        f"{len(result.skipped)} skipped); source: {args.source}; kind {result.kind}.",
+        "",
+        f"- classes ({layout.label_kind}): {', '.join(sorted(set(label)))}",
+        f"- sessions: {', '.join(sessions) or 'none (legacy table)'}",
+        f"- sensors ({layout.n_sensors}, 0..1 from raw range {args.raw_range or '0..1'}): "
+        + ", ".join(layout.sensors),
+        "- sensor groups: "
+        + ("; ".join(f"{g}: {', '.join(m)}" for g, m in layout.groups.items()) or "none"),
+        f"- IMUs (quaternions w, x, y, z as recorded): {', '.join(layout.imu) or 'none'}",
+        f"- rate: {'as recorded' if args.keep_rate else f'resampled to {args.rate_hz:g} Hz'}",
+        "",
+        "The layout (sensor names, groups, IMUs, label kind) is in the schema metadata of every "
+        "Parquet file.",
+    ]
+    lines += [f"- gaps: {line}" for line in _gap_lines(result, folder)]
+    lines += [f"- skipped {path}: {reason}" for path, reason in result.skipped]
+    return "\n".join(lines) + "\n"
+
+
 def cmd_import_glove(args) -> int:
     folder = Path(args.dir)
     if not folder.is_dir():
-        raise UsageError(f"{folder} is not a folder; give the folder that holds the CSV files")
+        raise UsageError(f"{folder} is not a folder; give the folder that holds the recordings")
     store = _store(args)
     if args.version in {str(v) for v in store.versions(args.name)}:
         raise DatasetExistsError(
@@ -165,36 +310,14 @@ def cmd_import_glove(args) -> int:
             "new --version"
         )
     try:
-        options = GloveCsvOptions(
-            label_from=args.label_from,
-            label_column=args.label_column,
-            sensor_columns=_column_list(args.sensor_columns),
-            raw_range=tuple(args.raw_range) if args.raw_range else None,
-            time_column=args.time_column,
-            time_scale_s=args.time_scale_s,
-            input_rate_hz=args.input_rate_hz,
-            rate_hz=None if args.keep_rate else args.rate_hz,
-            max_gap_s=args.max_gap_s,
-            subject_column=args.subject_column,
-            object_column=args.object_column,
-            trial_column=args.trial_column,
-            filename_pattern=args.filename_pattern,
-            default_subject=args.default_subject,
-            default_object=args.default_object,
-            on_error=args.on_error,
-            file_glob=args.file_glob,
-            delimiter=args.delimiter,
-            **(
-                {"allowed_grasp_types": tuple(_column_list(args.allowed_grasp_types))}
-                if args.allowed_grasp_types
-                else {}
-            ),
-        )
+        options = _glove_options(args)
         result = import_glove_csv(folder, options)
     except ValueError as err:
         raise UsageError(str(err)) from None
     for path, reason in result.skipped:
         print(f"skipped {path}: {reason}", file=sys.stderr)
+    for line in _gap_lines(result, folder):
+        print(f"gaps: {line}")
     provenance = Provenance(
         generator="import-glove",
         source=args.source,
@@ -208,24 +331,22 @@ def cmd_import_glove(args) -> int:
     card = (
         Path(args.card).read_text(encoding="utf-8")
         if args.card
-        else (
-            f"# {args.name}\n\nGlove trajectories imported from {folder.resolve()} "
-            f"({len(result.imported)} files, {len(result.skipped)} skipped); source: {args.source}."
-            "\nSchema: see datasets/glove_trajectories/README.md.\n"
-            + "".join(f"\n- skipped {path}: {reason}" for path, reason in result.skipped)
-        )
+        else _glove_card(args, folder, result)
     )
     manifest = store.write(
         args.name,
         args.version,
         result.table,
-        kind="glove_trajectories",
+        kind=result.kind,
         provenance=provenance,
         card=card,
+        schema=None if result.kind == "glove_trajectories" else result.schema,
     )
     print(
         f"imported {len(result.imported)} files ({len(result.skipped)} skipped) as "
-        f"{manifest.ref}: {manifest.num_rows} frames, digest {manifest.digest[:12]}"
+        f"{manifest.ref} (kind {result.kind}, {result.layout.n_sensors} sensors, "
+        f"{len(result.layout.imu)} IMUs): {manifest.num_rows} frames, "
+        f"digest {manifest.digest[:12]}"
     )
     return 0
 
@@ -315,6 +436,27 @@ def cmd_run(args) -> int:
     return subprocess.run(command, cwd=paths.project_root()).returncode
 
 
+IMPORT_GLOVE_HELP = r"""Import a folder of glove recordings, one per file, as a new dataset version.
+
+Fields: by the header row, or with --no-header --columns NAME,... naming every field of a
+line in order. Reserved names: time (time stamp), counter (packet counter), _ or - (drop the
+field). Names listed in --imu-columns are IMU quaternion components (four per IMU, w,x,y,z);
+names given to --label-column / --subject-column / ... are metadata; every other name is a
+sensor. Without --columns, --no-header files have fields col0, col1, ... and every column
+option takes 0-based positions over all fields (ranges like 2-24 for --sensor-columns).
+
+Output: the legacy 14-sensor layout (GLOVE_SENSORS header, grasp types, no IMU, no session)
+gives kind glove_trajectories; anything else gives kind glove_recordings with the data's own
+sensor names, a session column and an imu column. IMU values are stored as recorded.
+
+Example (header-less .txt files DIR/<object>/<YYYYMMDD_HHMMSS>.txt):
+  taskgrasp datasets import-glove DIR --name my_glove --no-header --label-kind object \
+      --columns counter,time,s1,s2,s3,hand_qw,hand_qx,hand_qy,hand_qz \
+      --imu-columns hand_qw,hand_qx,hand_qy,hand_qz --raw-range 0 1000 \
+      --session-from 'filename:(?P<session>\d{8})_' --max-gap-s 0.2
+"""
+
+
 # -- parser --------------------------------------------------------------------------------
 
 
@@ -355,28 +497,80 @@ def build_parser() -> argparse.ArgumentParser:
     )
     build.set_defaults(func=cmd_build)
 
-    glove = ds.add_parser("import-glove", help="import a folder of glove CSV recordings")
-    glove.add_argument("dir")
+    glove = ds.add_parser(
+        "import-glove",
+        help="import a folder of glove recordings (.csv/.txt, with or without a header)",
+        description=IMPORT_GLOVE_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    glove.add_argument("dir", help="folder of recordings, e.g. DIR/<label>/<file>.txt")
     glove.add_argument("--name", required=True, help="dataset name of the new version")
     glove.add_argument("--version", default="1.0.0")
-    glove.add_argument("--label-from", choices=["folder", "column", "filename"], default="folder")
-    glove.add_argument("--label-column", default="grasp_type")
-    glove.add_argument("--sensor-columns", help="14 comma-separated names or 0-based indices")
+    glove.add_argument(
+        "--label-from",
+        choices=["folder", "column", "filename"],
+        default="folder",
+        help="class label from the file's sub-folder (default), --label-column or the "
+        "--filename-pattern group named as --label-kind",
+    )
+    glove.add_argument(
+        "--label-kind",
+        choices=["grasp_type", "object"],
+        default="grasp_type",
+        help="what the labels name: grasp types (checked against --allowed-grasp-types) or "
+        "objects (any names)",
+    )
+    glove.add_argument(
+        "--label-column", default="grasp_type", help="label column (name or position)"
+    )
+    glove.add_argument(
+        "--no-header",
+        dest="has_header",
+        action="store_false",
+        help="files have no header row: name the fields with --columns, or use positions",
+    )
+    glove.add_argument(
+        "--columns",
+        metavar="NAME,...",
+        help="names of every field of a line, in order: time, counter, _ or - (drop), IMU "
+        "components (see --imu-columns), metadata columns; every other name is a sensor",
+    )
+    glove.add_argument(
+        "--sensor-columns", help="sensor columns: names, or 0-based positions / ranges (2-24)"
+    )
+    glove.add_argument(
+        "--sensor-groups", metavar="GROUP=S,S;...", help="named groups of sensors, e.g. bend=a,b"
+    )
+    glove.add_argument(
+        "--imu-columns",
+        help="IMU quaternion columns, four per IMU in w,x,y,z order (names or positions)",
+    )
+    glove.add_argument("--imu-names", help="one name per IMU (default: the columns' prefix)")
     glove.add_argument(
         "--raw-range",
         nargs=2,
         type=float,
         metavar=("LO", "HI"),
-        help="raw sensor range normalised to 0..1, e.g. 0 4095",
+        help="raw sensor range mapped to 0..1, e.g. 0 1000 (default: values are 0..1)",
     )
-    glove.add_argument("--time-column", help="column of time stamps")
+    glove.add_argument("--time-column", help="time-stamp column (name or position)")
+    glove.add_argument("--counter-column", help="packet-counter column: lost packets are reported")
+    glove.add_argument("--time-unit", choices=sorted(_TIME_UNITS), help="unit of the time stamps")
     glove.add_argument(
-        "--time-scale-s",
-        type=float,
-        default=1.0,
-        help="seconds per time unit (0.001 for milliseconds)",
+        "--time-scale-s", type=float, help="seconds per time unit (instead of --time-unit)"
     )
-    glove.add_argument("--max-gap-s", type=float, help="refuse files with a longer gap")
+    glove.add_argument(
+        "--time-resets",
+        choices=["refuse", "split"],
+        default="refuse",
+        help="a time stamp that resets or goes back in a file: an error (default) or the start "
+        "of a new run (trajectory <id>#run<k>)",
+    )
+    glove.add_argument(
+        "--max-gap-s",
+        type=float,
+        help="longest gap interpolated over; a file with a longer one is refused (default: any)",
+    )
     glove.add_argument(
         "--keep-rate",
         action="store_true",
@@ -389,19 +583,41 @@ def build_parser() -> argparse.ArgumentParser:
         help="sampling rate of files without a time column",
     )
     glove.add_argument("--rate-hz", type=float, default=100.0, help="rate to resample to")
+    glove.add_argument(
+        "--session-from",
+        metavar="SPEC",
+        help="folder:K | column:NAME | filename:REGEX (group 'session', else group 1) | value:TEXT",
+    )
+    glove.add_argument("--subject-from", metavar="SPEC", help="as --session-from, for the subject")
+    glove.add_argument("--default-session", default="unknown")
     glove.add_argument("--subject-column")
     glove.add_argument("--object-column")
     glove.add_argument("--trial-column")
     glove.add_argument(
-        "--filename-pattern", help="regex with groups subject/object/grasp_type/trial"
+        "--filename-pattern",
+        help="regex matching the whole file name, groups subject/session/object/grasp_type/trial",
     )
     glove.add_argument("--default-subject", default="unknown")
     glove.add_argument("--default-object", default="unknown")
-    glove.add_argument("--allowed-grasp-types", help="comma-separated accepted labels")
-    glove.add_argument("--file-glob", default="**/*.csv")
-    glove.add_argument("--delimiter", default=",")
+    glove.add_argument("--allowed-grasp-types", help="comma-separated accepted grasp types")
+    glove.add_argument(
+        "--file-glob",
+        default=DEFAULT_FILE_GLOB,
+        help=f"comma-separated patterns of the recordings (default {DEFAULT_FILE_GLOB})",
+    )
+    glove.add_argument(
+        "--delimiter",
+        default="auto",
+        help="field separator: auto (per file: tab, ';', ',' or ', ', else whitespace), tab, "
+        "whitespace, or the character",
+    )
     glove.add_argument("--on-error", choices=["skip", "reject"], default="reject")
-    glove.add_argument("--source", choices=["recorded", "imported"], default="recorded")
+    glove.add_argument(
+        "--source",
+        choices=["recorded", "imported", "synthetic"],
+        default="recorded",
+        help="provenance: synthetic for generated files (e.g. the recorded-like fixture)",
+    )
     glove.add_argument("--licence", help="licence of the recordings")
     glove.add_argument("--card", help="Markdown dataset card to store with the version")
     glove.set_defaults(func=cmd_import_glove)

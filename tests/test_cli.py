@@ -129,7 +129,8 @@ def test_import_glove_skip_and_reject(tmp_path, capsys):
     assert cli.main([*common, "--on-error", "skip", "--licence", "CC-BY-4.0"]) == 0
     captured = capsys.readouterr()
     assert "skipped" in captured.err and "s02_pen_t03.csv" in captured.err
-    assert "imported 2 files (1 skipped) as my_glove@1.0.0: 40 frames" in captured.out
+    assert "imported 2 files (1 skipped) as my_glove@1.0.0 (kind glove_trajectories" in captured.out
+    assert "): 40 frames" in captured.out
     manifest = store.verify("my_glove@1.0.0")
     assert manifest.provenance.source == "recorded"
     assert manifest.provenance.licence == "CC-BY-4.0"
