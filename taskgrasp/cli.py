@@ -266,6 +266,23 @@ def _gap_lines(result, folder: Path) -> list[str]:
     return lines
 
 
+def _print_gaps(result, folder: Path, max_lines: int = 10) -> None:
+    """Gaps per file on stdout (a summary when more than ``max_lines`` files have gaps)."""
+    lines = _gap_lines(result, folder)
+    if len(lines) <= max_lines:
+        for line in lines:
+            print(f"gaps: {line}")
+        return
+    worst = max(result.reports, key=lambda r: r.longest_gap_s)
+    lost = sum(r.lost_packets for r in result.reports)
+    print(
+        f"gaps: {len(lines)} of {len(result.reports)} files have gaps, lost packets or split "
+        f"runs ({lost} packets lost; longest step {worst.longest_gap_s:.3g} s in "
+        f"{worst.path.relative_to(folder).as_posix()}), interpolated; the dataset card "
+        "(meta/README.md) lists every file"
+    )
+
+
 def _glove_card(args, folder: Path, result) -> str:
     """The default dataset card of an imported glove dataset."""
     layout = result.layout
@@ -316,8 +333,7 @@ def cmd_import_glove(args) -> int:
         raise UsageError(str(err)) from None
     for path, reason in result.skipped:
         print(f"skipped {path}: {reason}", file=sys.stderr)
-    for line in _gap_lines(result, folder):
-        print(f"gaps: {line}")
+    _print_gaps(result, folder)
     provenance = Provenance(
         generator="import-glove",
         source=args.source,
