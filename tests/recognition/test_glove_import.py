@@ -10,7 +10,10 @@ import pandas as pd
 import pyarrow as pa
 import pytest
 
+from taskgrasp.data.glove_layout import GloveLayout, glove_recordings_schema
+from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.schemas import GLOVE_SENSORS, GLOVE_TRAJECTORIES
+from taskgrasp.data.store import DatasetStore
 from taskgrasp.recognition.glove_import import (
     GloveCsvOptions,
     GloveImportError,
@@ -223,7 +226,10 @@ BAD_FILES = {
         ",".join(GLOVE_SENSORS[:13]) + ("\n" + ",".join(["1"] * 13)) * 2,
         "but the first file has",
     ),
-    "ragged_row": (_header() + "\n" + _row() + "\n" + _row() + ",5\n", "different number of fields"),
+    "ragged_row": (
+        _header() + "\n" + _row() + "\n" + _row() + ",5\n",
+        "different number of fields",
+    ),
     "nan_value": (
         _header() + "\n" + _row() + "\n" + _row().replace("100", "NaN", 1) + "\n",
         "missing value",
@@ -232,7 +238,10 @@ BAD_FILES = {
         _header() + "\n" + _row() + "\n" + _row().replace("100", "abc", 1) + "\n",
         "non-numeric",
     ),
-    "out_of_range": (_header() + "\n" + _row() + "\n" + _row("5000") + "\n", "outside the raw range"),
+    "out_of_range": (
+        _header() + "\n" + _row() + "\n" + _row("5000") + "\n",
+        "outside the raw range",
+    ),
     "one_frame": (_header() + "\n" + _row() + "\n", "at least 2 frames"),
 }
 
@@ -407,3 +416,220 @@ def test_allowed_grasp_types_restrict_labels(tmp_path):
     assert set(result.table.column("grasp_type").to_pylist()) == {"tripod"}
     assert len(result.skipped) == 2
     assert all("'small_wrap' (from its folder name)" in r for _, r in result.skipped)
+
+
+# ------------------------------------------------------- recorded data (issue 16 obstacles)
+
+
+NAMES3 = ("bend_a", "bend_b", "press_c")
+
+
+def _headerless(path: Path, rows: np.ndarray, sep: str = ",", fmt: str = "{:g}") -> Path:
+    """Write ``rows`` (n, k) as a header-less text file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("".join(sep.join(fmt.format(v) for v in row) + "\n" for row in rows))
+    return path
+
+
+def _recorded_rows(n: int, seed: int, t0: float = 0.0) -> np.ndarray:
+    """counter, time (s, 10 ms), 3 raw sensors 0..1000, one IMU quaternion: shape (n, 9)."""
+    rng = np.random.default_rng(seed)
+    counter = 4680 + np.arange(n)
+    t = t0 + np.arange(n) * 0.01
+    raw = rng.integers(0, 1001, size=(n, 3))
+    half = np.linspace(0.1, 0.4, n)[:, None]
+    quat = np.hstack([np.cos(half), np.sin(half) * np.array([0.6, 0.0, 0.8])])
+    return np.column_stack([counter, t, raw, quat])
+
+
+RECORDED = GloveCsvOptions(
+    has_header=False,
+    columns=("counter", "time", *NAMES3, "imu_qw", "imu_qx", "imu_qy", "imu_qz"),
+    imu_columns=("imu_qw", "imu_qx", "imu_qy", "imu_qz"),
+    label_kind="object",
+    raw_range=(0, 1000),
+    rate_hz=None,
+)
+
+
+def test_obstacle1_default_glob_finds_txt_and_the_error_names_the_flag(tmp_path):
+    _headerless(tmp_path / "mug" / "a.txt", _recorded_rows(5, 0))
+    _headerless(tmp_path / "pen" / "b.csv", _recorded_rows(6, 1))
+    result = import_glove_csv(tmp_path, RECORDED)
+    assert [p.name for p in result.imported] == ["a.txt", "b.csv"]
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "c.dat").write_text("1,2\n")
+    with pytest.raises(GloveImportError) as info:
+        import_glove_csv(tmp_path / "other", RECORDED)
+    assert "--file-glob" in str(info.value) and "file_glob" not in str(info.value)
+    only_dat = import_glove_csv(
+        tmp_path, GloveCsvOptions(**{**vars(RECORDED), "file_glob": "**/*.txt"})
+    )
+    assert [p.name for p in only_dat.imported] == ["a.txt"]
+
+
+def test_obstacle2_object_labels_and_the_unknown_label_error(tmp_path):
+    _headerless(tmp_path / "mug" / "a.txt", _recorded_rows(5, 0))
+    grasp = GloveCsvOptions(**{**vars(RECORDED), "label_kind": "grasp_type"})
+    with pytest.raises(GloveImportError) as info:
+        import_glove_csv(tmp_path, grasp)
+    message = str(info.value)
+    assert "'mug'" in message and "--label-kind object" in message
+    assert "--allowed-grasp-types" in message and "on_error" not in message
+    assert "an option that affects all files" in message
+    table = import_glove_csv(tmp_path, RECORDED).table
+    assert set(table.column("object").to_pylist()) == {"mug"}
+    assert set(table.column("grasp_type").to_pylist()) == {""}
+    allowed = GloveCsvOptions(**{**vars(grasp), "allowed_grasp_types": ("mug",)})
+    assert set(import_glove_csv(tmp_path, allowed).table.column("grasp_type").to_pylist()) == {
+        "mug"
+    }
+
+
+def test_obstacle3_headerless_files_keep_every_line_and_their_time(tmp_path):
+    rows = _recorded_rows(40, 2, t0=12.5)
+    _headerless(tmp_path / "mug" / "a.txt", rows)
+    # without --no-header: refused, saying the file seems to have no header
+    header = GloveCsvOptions(label_kind="object", raw_range=(0, 1000))
+    with pytest.raises(GloveImportError) as info:
+        import_glove_csv(tmp_path, header)
+    assert "seems to have no header" in str(info.value)
+    assert "--no-header --columns" in str(info.value) and "'4680,12.5," in str(info.value)
+    # named fields: all 40 lines are frames, the time stamps are the file's (from 12.5 s)
+    table = import_glove_csv(tmp_path, RECORDED).table
+    assert table.num_rows == 40
+    np.testing.assert_allclose(table.column("time_s").to_numpy(), rows[:, 1] - 12.5, atol=1e-9)
+    np.testing.assert_allclose(_sensors_d(table, 3), rows[:, 2:5] / 1000, atol=1e-7)
+    # positions for everything, time included; the counter (position 0) is not a sensor
+    by_position = GloveCsvOptions(
+        has_header=False, time_column=1, sensor_columns=(2, 3, 4), label_kind="object",
+        raw_range=(0, 1000), rate_hz=None,
+    )  # fmt: skip
+    positional = import_glove_csv(tmp_path, by_position)
+    assert positional.layout.sensors == ("col2", "col3", "col4")
+    np.testing.assert_array_equal(_sensors_d(positional.table, 3), _sensors_d(table, 3))
+    np.testing.assert_array_equal(positional.table.column("time_s"), table.column("time_s"))
+    # resampled to 50 Hz from the file's own clock: 0.39 s -> 20 frames at 0.02 s
+    at_50 = import_glove_csv(tmp_path, GloveCsvOptions(**{**vars(RECORDED), "rate_hz": 50.0}))
+    np.testing.assert_allclose(at_50.table.column("time_s").to_numpy(), np.arange(20) / 50)
+    # --no-header on a file that has a header is refused too
+    _write(tmp_path / "pen" / "h.csv", pd.DataFrame(rows[:, :5], columns=["c", "t", *NAMES3]))
+    with pytest.raises(GloveImportError, match="looks like a header .* drop --no-header"):
+        import_glove_csv(tmp_path, RECORDED)
+
+
+def test_obstacle3_wrong_column_count_names_the_flag(tmp_path):
+    _headerless(tmp_path / "mug" / "a.txt", _recorded_rows(5, 0))
+    short = GloveCsvOptions(**{**vars(RECORDED), "columns": RECORDED.columns[:-1],
+                               "imu_columns": None})  # fmt: skip
+    with pytest.raises(GloveImportError, match=r"has 9 fields per line .* --columns names 8"):
+        import_glove_csv(tmp_path, short)
+
+
+def _sensors_d(table: pa.Table, d: int) -> np.ndarray:
+    return table.column("sensors").combine_chunks().flatten().to_numpy().reshape(-1, d)
+
+
+def test_obstacle4_any_sensor_count_keeps_the_users_names_and_imu(tmp_path):
+    rows = _recorded_rows(30, 3)
+    _headerless(tmp_path / "mug" / "a.txt", rows, fmt="{:.6f}")
+    result = import_glove_csv(tmp_path, RECORDED)
+    assert result.kind == "glove_recordings"
+    assert result.layout == GloveLayout(sensors=NAMES3, imu=("imu",), label_kind="object")
+    assert GloveLayout.from_schema(result.table.schema) == result.layout
+    imu = result.table.column("imu").combine_chunks().flatten().to_numpy().reshape(-1, 4)
+    written = np.array([[float(f"{v:.6f}") for v in row] for row in rows[:, 5:]])
+    np.testing.assert_array_equal(imu, written.astype(np.float32))  # as recorded, not scaled
+    # one sensor, named by a header, is a dataset too
+    one = tmp_path / "one"
+    _write(one / "pen" / "a.csv", pd.DataFrame({"Time (s)": rows[:, 1], "Palm Arch": rows[:, 2]}))
+    single = import_glove_csv(one, GloveCsvOptions(label_kind="object", raw_range=(0, 1000),
+                                                   time_column="Time (s)"))  # fmt: skip
+    assert single.layout.sensors == ("palm_arch",)
+    np.testing.assert_allclose(_sensors_d(single.table, 1)[:, 0], rows[:, 2] / 1000, atol=1e-7)
+
+
+def test_obstacle5_sessions_from_file_names_folders_or_columns(tmp_path):
+    for name in ("20240312_101500.txt", "20240319_090000.txt"):
+        _headerless(tmp_path / "mug" / name, _recorded_rows(6, len(name)))
+    by_name = GloveCsvOptions(**{**vars(RECORDED), "session_from": r"filename:(?P<session>\d{8})_"})
+    table = import_glove_csv(tmp_path, by_name).table
+    sessions = dict(zip(table.column("trajectory_id").to_pylist(),
+                        table.column("session").to_pylist(), strict=True))  # fmt: skip
+    assert sessions == {"mug/20240312_101500": "20240312", "mug/20240319_090000": "20240319"}
+    assert set(table.column("subject").to_pylist()) == {"unknown"}
+    subject = GloveCsvOptions(**{**vars(by_name), "subject_from": "value:p01"})
+    assert set(import_glove_csv(tmp_path, subject).table.column("subject").to_pylist()) == {"p01"}
+    default = import_glove_csv(
+        tmp_path, GloveCsvOptions(**{**vars(RECORDED), "default_session": "s1"})
+    )
+    assert set(default.table.column("session").to_pylist()) == {"s1"}
+    nested = tmp_path / "nested"
+    _headerless(nested / "day1" / "mug" / "a.txt", _recorded_rows(6, 0))
+    _headerless(nested / "day2" / "mug" / "a.txt", _recorded_rows(6, 1))
+    folder = import_glove_csv(
+        nested, GloveCsvOptions(**{**vars(RECORDED), "session_from": "folder:0"})
+    )
+    assert sorted(set(folder.table.column("session").to_pylist())) == ["day1", "day2"]
+    assert set(folder.table.column("object").to_pylist()) == {"mug"}
+    with pytest.raises(GloveImportError, match=r"--session-from folder:3 does not exist"):
+        import_glove_csv(nested, GloveCsvOptions(**{**vars(RECORDED), "session_from": "folder:3"}))
+
+
+def test_delimiters_are_detected_per_file(tmp_path):
+    rows = _recorded_rows(12, 4)
+    for name, sep in (("comma", ","), ("comma_space", ", "), ("tab", "\t"), ("spaces", "   ")):
+        _headerless(tmp_path / "mug" / f"{name}.txt", rows, sep=sep, fmt="{:.6f}")
+    result = import_glove_csv(tmp_path, RECORDED)
+    assert sorted(r.delimiter for r in result.reports) == sorted([",", ",", "\t", r"\s+"])
+    sensors = _sensors_d(result.table, 3).reshape(4, 12, 3)
+    for k in range(1, 4):
+        np.testing.assert_array_equal(sensors[k], sensors[0])
+    forced = GloveCsvOptions(**{**vars(RECORDED), "delimiter": "tab", "on_error": "skip"})
+    assert [p.name for p in import_glove_csv(tmp_path, forced).imported] == ["tab.txt"]
+
+
+def test_time_units_resets_and_gaps(tmp_path):
+    rows = _recorded_rows(20, 5)
+    rows[:, 1] *= 1000.0  # ms
+    gap = np.delete(rows, range(8, 13), axis=0)  # 5 packets lost: a 60 ms step
+    _headerless(tmp_path / "mug" / "gap.txt", gap)
+    reset = np.vstack([rows[:10], rows[:10]])  # the clock restarts mid-file
+    _headerless(tmp_path / "pen" / "reset.txt", reset)
+    ms = {**vars(RECORDED), "time_scale_s": 0.001}
+    with pytest.raises(
+        GloveImportError, match=r"reset\.txt.* resets or goes back.*--time-resets split"
+    ):
+        import_glove_csv(tmp_path, GloveCsvOptions(**ms))
+    result = import_glove_csv(tmp_path, GloveCsvOptions(**{**ms, "time_resets": "split"}))
+    ids = sorted(set(result.table.column("trajectory_id").to_pylist()))
+    assert ids == ["mug/gap", "pen/reset#run1", "pen/reset#run2"]
+    assert result.table.num_rows == 15 + 20  # every line is a frame (--keep-rate)
+    report = {r.path.name: r for r in result.reports}
+    assert (report["gap.txt"].gaps, report["gap.txt"].lost_packets) == (1, 5)
+    assert report["gap.txt"].longest_gap_s == pytest.approx(0.06)
+    assert (report["reset.txt"].runs, report["reset.txt"].gaps) == (2, 0)
+    # resampled at 100 Hz, the gap is interpolated: 0.19 s -> 20 frames
+    _headerless(tmp_path / "gap_only" / "mug" / "gap.txt", gap)
+    resampled = import_glove_csv(tmp_path / "gap_only", GloveCsvOptions(**{**ms, "rate_hz": 100.0}))
+    assert resampled.table.num_rows == 20
+    with pytest.raises(GloveImportError, match=r"gap of 0\.06 s, longer than --max-gap-s 0\.05"):
+        import_glove_csv(tmp_path, GloveCsvOptions(**{**ms, "time_resets": "split",
+                                                      "max_gap_s": 0.05}))  # fmt: skip
+
+
+def test_layout_survives_the_store_round_trip(tmp_path):
+    layout = GloveLayout(sensors=NAMES3, groups={"bend": ("bend_a", "bend_b")}, imu=("hand",),
+                         label_kind="object")  # fmt: skip
+    _headerless(tmp_path / "rec" / "mug" / "a.txt", _recorded_rows(8, 6))
+    options = GloveCsvOptions(**{**vars(RECORDED), "sensor_groups": {"bend": ("bend_a", "bend_b")},
+                                 "imu_names": ("hand",)})  # fmt: skip
+    result = import_glove_csv(tmp_path / "rec", options)
+    assert result.layout == layout and result.schema.equals(glove_recordings_schema(layout))
+    store = DatasetStore(tmp_path / "store")
+    store.write("rec", "1.0.0", result.table, kind=result.kind, schema=result.schema,
+                provenance=Provenance("test", "synthetic"))  # fmt: skip
+    assert GloveLayout.from_schema(store.load("rec@1.0.0").schema) == layout
+    assert GloveLayout.from_schema(store.load("rec", columns=["sensors"]).schema) == layout
+    assert GloveLayout.from_schema(store.verify("rec@1.0.0").schema) == layout
+    assert store.load("rec").equals(result.table)
