@@ -2,15 +2,27 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from taskgrasp import cli
+from taskgrasp.data.glove_layout import GloveLayout
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.schemas import GLOVE_SENSORS
 from taskgrasp.data.store import DatasetStore
+from taskgrasp.recognition.recorded_fixture import (
+    PINNED,
+    SENSOR_GROUPS,
+    SENSORS,
+    STUCK,
+    SWITCH,
+    FixtureConfig,
+    write_recorded_like,
+)
 
 NAME = "glove_trajectories"
 
@@ -139,3 +151,132 @@ def test_import_glove_skip_and_reject(tmp_path, capsys):
     assert sorted(set(table["subject"].to_pylist())) == ["s01", "s02"]
     assert cli.main([*common, "--on-error", "skip"]) == cli.EXIT_USAGE
     assert "already exists" in capsys.readouterr().err
+
+
+# ---------------------------------------------------- recorded-like fixture (issue 16)
+
+SMALL = FixtureConfig(n_per_class_session=3)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """The SYNTHETIC recorded-like fixture, 36 files, imported resampled and as recorded."""
+    root = tmp_path_factory.mktemp("recorded")
+    fixture = write_recorded_like(root / "rec", np.random.default_rng(7), SMALL)
+    store = DatasetStore(root / "store")
+    outputs = []
+    for argv in (fixture.import_argv("fx"), [*fixture.import_argv("fx", "1.0.1"), "--keep-rate"]):
+        buffer = io.StringIO()
+        with contextlib.redirect_stdout(buffer):
+            assert cli.main(["--root", store.root, *argv]) == 0
+        outputs.append(buffer.getvalue())
+    return fixture, store, outputs
+
+
+def _per_trajectory(table) -> dict[str, dict]:
+    frame = table.to_pandas()
+    return {tid: rows for tid, rows in frame.groupby("trajectory_id")}
+
+
+def test_recorded_fixture_imports_every_file_line_and_session(recorded):
+    fixture, store, outputs = recorded
+    assert len(fixture.files) == 36 and "imported 36 files (0 skipped)" in outputs[0]
+    manifest = store.verify("fx@1.0.0")
+    assert manifest.kind == "glove_recordings" and manifest.provenance.source == "synthetic"
+    card = (Path(store.root) / "fx" / "v1.0.0" / "meta" / "README.md").read_text()
+    assert "SYNTHETIC" in card
+    layout = GloveLayout.from_schema(store.load("fx@1.0.0").schema)
+    assert layout.sensors == SENSORS and len(SENSORS) == 23
+    assert layout.groups == SENSOR_GROUPS and layout.imu == ("hand", "forearm")
+    assert layout.label_kind == "object"
+    kept = _per_trajectory(store.load("fx@1.0.1"))
+    assert sum(len(rows) for rows in kept.values()) == sum(fixture.lines.values())
+    for path in fixture.files:
+        rows = kept[path.relative_to(fixture.folder).with_suffix("").as_posix()]
+        written = np.loadtxt(path, delimiter=",")  # counter, time, 23 sensors, 8 IMU
+        assert len(rows) == fixture.lines[path] == len(written)  # no line eaten
+        assert set(rows["session"]) == {fixture.sessions[path]}
+        assert set(rows["object"]) == {fixture.labels[path]} and set(rows["grasp_type"]) == {""}
+        np.testing.assert_allclose(rows["time_s"], written[:, 1] - written[0, 1], atol=1e-9)
+        np.testing.assert_array_equal(np.stack(rows["imu"]), written[:, 25:].astype(np.float32))
+        np.testing.assert_allclose(np.stack(rows["sensors"]), written[:, 2:25] / 1000, atol=1e-7)
+    assert sorted({s for s in fixture.sessions.values()}) == ["20240312", "20240319"]
+
+
+def test_recorded_fixture_resampled_with_gaps_reported(recorded):
+    fixture, store, outputs = recorded
+    resampled = _per_trajectory(store.load("fx@1.0.0"))
+    card = (Path(store.root) / "fx" / "v1.0.0" / "meta" / "README.md").read_text()
+    with_gaps = [p for p in fixture.files if fixture.gaps[p]]
+    assert 0 < len(with_gaps) < len(fixture.files)
+    for path in fixture.files:
+        rel = path.relative_to(fixture.folder)
+        rows = resampled[rel.with_suffix("").as_posix()]
+        span = np.loadtxt(path, delimiter=",", usecols=1)
+        assert len(rows) == int(np.floor((span[-1] - span[0]) * 100 + 1e-9)) + 1
+        np.testing.assert_allclose(np.diff(rows["time_s"]), 0.01, atol=1e-12)
+        listed = f"{rel.as_posix()}: {fixture.lines[path]} lines, 1 gaps"
+        assert (listed in card) == bool(fixture.gaps[path])
+        if fixture.gaps[path]:
+            assert f"{fixture.gaps[path]} lost packets" in card.split(listed)[1].splitlines()[0]
+    assert len(with_gaps) <= 10  # listed one line per file (a summary line above 10)
+    assert outputs[0].count("gaps: ") == len(with_gaps)
+
+
+def test_recorded_fixture_channels(recorded):
+    fixture, store, _ = recorded
+    table = store.load("fx@1.0.1").to_pandas()
+    sensors = np.stack(table["sensors"])
+    first = (table["session"] == "20240312").to_numpy()
+    pinned = sensors[:, SENSORS.index(PINNED)]
+    assert (pinned[first] == 1.0).all() and pinned[~first].std() > 0.05  # session-confounded
+    stuck = sensors[:, SENSORS.index(STUCK)]
+    assert stuck.max() - stuck.min() <= 0.002
+    assert set(np.unique(sensors[:, SENSORS.index(SWITCH)])) == {0.0, 1.0}
+    delimiters = {p.read_text().split("\n")[0].count(", ") > 0 for p in fixture.files}
+    assert delimiters == {True, False}  # "," and ", " files
+
+
+def test_recorded_fixture_is_deterministic(tmp_path):
+    a = write_recorded_like(tmp_path / "a", np.random.default_rng(3), FixtureConfig(2))
+    b = write_recorded_like(tmp_path / "b", np.random.default_rng(3), FixtureConfig(2))
+    assert [p.read_bytes() for p in a.files] == [p.read_bytes() for p in b.files]
+    assert [p.relative_to(a.folder) for p in a.files] == [p.relative_to(b.folder) for p in b.files]
+
+
+OPTION = "(an option that affects all files)"
+THIS_FILE = "(a problem of this file)"
+
+
+@pytest.mark.parametrize(
+    "change, expected, scope",
+    [
+        ({"--file-glob": "**/*.dat"}, "no files matching --file-glob '**/*.dat'", OPTION),
+        ({"--label-kind": "grasp_type"}, "--label-kind object", OPTION),
+        ({"--no-header": None, "--columns": None}, "seems to have no header", OPTION),
+        ({"--columns": "counter,time"}, "--columns names 2", OPTION),
+        ({"--session-from": "date"}, "--session-from: must be folder:K", "(an option for all"),
+        ({"--raw-range": None}, "--raw-range LO HI", OPTION),
+        ({"--max-gap-s": "0.01"}, "longer than --max-gap-s 0.01", THIS_FILE),
+    ],
+)
+def test_import_glove_obstacles_give_one_line_naming_the_flag(
+    recorded, tmp_path, capsys, change, expected, scope
+):
+    fixture, _, _ = recorded
+    argv, k = list(fixture.import_argv("bad")), 0
+    while k < len(argv):
+        if argv[k] in change:
+            takes_value = argv[k] not in ("--no-header", "--raw-range")
+            width = 3 if argv[k] == "--raw-range" else 1 + takes_value
+            del argv[k : k + width]
+            continue
+        k += 1
+    for option, value in change.items():
+        if value is not None:
+            argv += [option, value]
+    assert cli.main(["--root", str(tmp_path / "store"), *argv]) == cli.EXIT_USAGE
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("taskgrasp: error:") and len(err.splitlines()) == 1, err
+    assert expected in err, err
+    assert scope in err, err

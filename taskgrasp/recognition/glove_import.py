@@ -22,7 +22,9 @@ folder, a column, a file-name regex (e.g. ``filename:(?P<session>\d{8})_`` for f
 a recording date) or a default.
 
 Sensor values are mapped from ``raw_range`` to 0..1. IMU quaternions (four fields per IMU in
-w, x, y, z order) are kept as recorded, not scaled and not normalised. The recording is
+w, x, y, z order) are kept as recorded, not scaled and not normalised; when resampled, each
+component is interpolated linearly after flipping signs so consecutive quaternions lie in
+one hemisphere (q and -q are one rotation), without renormalising. The recording is
 resampled by linear interpolation onto ``t0 + k / rate_hz``. Gaps (a step longer than 1.5
 times the file's median step) are reported per file and interpolated over up to
 ``max_gap_s``; a longer gap is an error for the file. A time stamp that does not increase (a
@@ -698,6 +700,11 @@ def _align_quaternions(q: np.ndarray) -> np.ndarray:
     return q.reshape(len(q), -1)
 
 
+def _imu_run(imu: np.ndarray, options: GloveCsvOptions) -> np.ndarray:
+    """IMU components of one run: as recorded, or sign-aligned when they will be resampled."""
+    return imu if options.rate_hz is None else _align_quaternions(imu)
+
+
 def _resample(
     t: np.ndarray, values: np.ndarray, rate_hz: float | None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -878,7 +885,7 @@ def _parse_file(
     recordings = []
     for k, run in enumerate(runs, start=1):
         block = (
-            sensors[run] if imu is None else np.hstack([sensors[run], _align_quaternions(imu[run])])
+            sensors[run] if imu is None else np.hstack([sensors[run], _imu_run(imu[run], options)])
         )
         time_s, values = _resample(t[run], block, options.rate_hz)
         d = len(names)
@@ -945,7 +952,8 @@ def _file_paths(root: Path, options: GloveCsvOptions) -> list[Path]:
     if not paths:
         raise GloveImportError(
             f"no files matching --file-glob {options.file_glob!r} under {str(root)!r}; check the "
-            "folder, or give the files' pattern with --file-glob (e.g. '**/*.dat')"
+            "folder, or give the files' pattern with --file-glob (e.g. '**/*.dat') (an option "
+            "that affects all files)"
         )
     return paths
 

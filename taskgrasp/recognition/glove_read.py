@@ -122,7 +122,8 @@ def read_fields(
     Parameters
     ----------
     path : pathlib.Path
-        The file (UTF-8 text).
+        The file (UTF-8 text, optionally with a byte-order mark). A separator at the end of
+        every line (``1, 2, 3,``) does not make an extra field.
     has_header : bool
         Whether the first non-blank line names the fields.
     columns : tuple of str or None
@@ -145,7 +146,7 @@ def read_fields(
         Unreadable, empty, ragged, or a header problem.
     """
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
         raise FileProblem(
             "is not a text file (it cannot be decoded as UTF-8)",
@@ -160,6 +161,8 @@ def read_fields(
         else DELIMITER_ALIASES.get(delimiter, delimiter)
     )
     fields = _split(first, sep)
+    trailing = len(fields) > 1 and fields[-1] == ""  # a separator at the end of each line
+    fields = fields[:-1] if trailing else fields
     _check_header(first, fields, has_header)
     if columns is not None and len(columns) != len(fields):
         raise FileProblem(
@@ -184,6 +187,8 @@ def read_fields(
             "as many fields as the first",
             "repair the file, or pass --on-error skip",
         ) from None
+    if trailing and frame.shape[1] == len(fields) + 1 and frame.iloc[:, -1].isna().all():
+        frame = frame.iloc[:, :-1]
     if len(frame) == 0:
         raise FileProblem("has a header but no data rows", "remove it or pass --on-error skip")
     if columns is not None:

@@ -20,6 +20,15 @@ from taskgrasp.recognition.glove_import import (
     import_glove_csv,
 )
 from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
+from taskgrasp.recognition.hausdorff import pairwise_trajectory_distances
+from taskgrasp.recognition.recorded_fixture import (
+    PINNED,
+    SENSORS,
+    STUCK,
+    SWITCH,
+    FixtureConfig,
+    write_recorded_like,
+)
 
 PATTERN = r"(?P<subject>s\d+)_(?P<object>\w+)_t(?P<trial>\d+)\.csv"
 RAW_12BIT = GloveCsvOptions(raw_range=(0, 4095), filename_pattern=PATTERN)
@@ -633,3 +642,64 @@ def test_layout_survives_the_store_round_trip(tmp_path):
     assert GloveLayout.from_schema(store.load("rec", columns=["sensors"]).schema) == layout
     assert GloveLayout.from_schema(store.verify("rec@1.0.0").schema) == layout
     assert store.load("rec").equals(result.table)
+
+
+def _knn_accuracy(D: np.ndarray, train: np.ndarray, test: np.ndarray, y: np.ndarray) -> float:
+    """5-NN (majority, ties to the alphabetically first label) accuracy on ``test``."""
+    sub = D[np.ix_(test, train)].copy()
+    if np.array_equal(train, test):
+        np.fill_diagonal(sub, np.inf)  # leave-one-out
+    near = y[train][np.argsort(sub, axis=1, kind="stable")[:, :5]]
+    votes = [max(sorted(set(row)), key=list(row).count) for row in near]
+    return float(np.mean(np.array(votes) == y[test]))
+
+
+def test_recorded_fixture_separates_classes_once_the_broken_channels_are_dropped(tmp_path):
+    """Raw Hausdorff 5-NN on the SYNTHETIC fixture (96 files, seed 7): the classes separate
+    well without the pinned, stuck and switch channels (leave-one-out 0.958, across sessions
+    0.938 / 0.979), and the session-pinned channel ruins training on one session and testing
+    on the other with all 23 channels (0.25 / 0.17)."""
+    fixture = write_recorded_like(tmp_path, np.random.default_rng(7), FixtureConfig(8))
+    options = GloveCsvOptions(
+        has_header=False, columns=fixture.columns, imu_columns=fixture.imu_columns,
+        label_kind="object", raw_range=(0, 1000), session_from=r"filename:(?P<session>\d{8})_",
+    )  # fmt: skip
+    frame = import_glove_csv(tmp_path, options).table.to_pandas()
+    groups = list(frame.groupby("trajectory_id"))
+    trajectories = [np.stack(rows["sensors"]).astype(float) for _, rows in groups]
+    y = np.array([rows["object"].iloc[0] for _, rows in groups])
+    session = np.array([rows["session"].iloc[0] for _, rows in groups])
+    assert len(trajectories) == 96 and sorted(set(session)) == ["20240312", "20240319"]
+    keep = [i for i, s in enumerate(SENSORS) if s not in (PINNED, STUCK, SWITCH)]
+    every = np.ones(len(y), bool)
+    a, b = session == "20240312", session == "20240319"
+    screened = pairwise_trajectory_distances([x[:, keep] for x in trajectories])
+    assert _knn_accuracy(screened, every, every, y) >= 0.9
+    assert _knn_accuracy(screened, a, b, y) >= 0.85 and _knn_accuracy(screened, b, a, y) >= 0.85
+    raw = pairwise_trajectory_distances(trajectories)
+    assert _knn_accuracy(raw, a, b, y) <= 0.5 and _knn_accuracy(raw, b, a, y) <= 0.5
+
+
+def test_trailing_separator_bom_and_crlf_add_no_field(tmp_path):
+    rows = _recorded_rows(6, 8)
+    text = "".join(", ".join(f"{v:g}" for v in row) + ", \r\n" for row in rows)
+    (tmp_path / "mug").mkdir()
+    (tmp_path / "mug" / "a.txt").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    table = import_glove_csv(tmp_path, RECORDED).table
+    assert table.num_rows == 6
+    np.testing.assert_allclose(_sensors_d(table, 3), rows[:, 2:5] / 1000, atol=1e-7)
+
+
+def test_quaternion_sign_flips_are_aligned_before_resampling(tmp_path):
+    rows = _recorded_rows(20, 9)
+    rows[10:, 5:] *= -1.0  # the same rotations, the other sign: a naive mean would pass 0
+    _headerless(tmp_path / "mug" / "a.txt", rows, fmt="{:.9f}")
+    kept = import_glove_csv(tmp_path, RECORDED).table
+    imu_kept = kept.column("imu").combine_chunks().flatten().to_numpy().reshape(-1, 4)
+    np.testing.assert_allclose(imu_kept, rows[:, 5:], atol=1e-7)  # as recorded
+    at_200 = import_glove_csv(tmp_path, GloveCsvOptions(**{**vars(RECORDED), "rate_hz": 200.0}))
+    q = at_200.table.column("imu").combine_chunks().flatten().to_numpy().reshape(-1, 4)
+    assert len(q) == 39
+    np.testing.assert_allclose(q[::2], rows[:, 5:] * np.where(np.arange(20) < 10, 1, -1)[:, None],
+                               atol=1e-6)  # fmt: skip
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-3)  # no collapse to 0
