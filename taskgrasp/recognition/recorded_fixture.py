@@ -23,12 +23,19 @@ The class signal: each object has a final hand posture (a shared base plus an ob
 ``separation``); each grasp closes from an open posture to its object's posture plus a
 per-grasp deviation (``posture_std``) and a per-session offset (``session_std``), with sensor
 noise (``noise_std``), all in 0..1 units before the raw 0..1000 rounding. With the defaults raw
-Hausdorff 5-NN separates the classes well but not perfectly (see the tests).
+Hausdorff 5-NN separates the classes well but not perfectly once the three broken channels
+are left out (see the tests).
+
+From the shell (writes the files and prints the import command)::
+
+    python -m taskgrasp.recognition.recorded_fixture FOLDER [--seed 0] [--per-class-session 14]
 """
 
 from __future__ import annotations
 
+import argparse
 import json
+import shlex
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -286,3 +293,25 @@ def write_recorded_like(
         lines=lines, sessions=sessions, labels=labels, gaps=gaps,
         columns=("counter", "time", *SENSORS, *imu_columns), imu_columns=imu_columns,
     )  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Write the fixture into FOLDER and print the ``taskgrasp`` command that imports it."""
+    parser = argparse.ArgumentParser(
+        prog="python -m taskgrasp.recognition.recorded_fixture",
+        description="Write the SYNTHETIC recorded-like glove fixture (not a recording).",
+    )
+    parser.add_argument("folder")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--per-class-session", type=int, default=FixtureConfig.n_per_class_session)
+    parser.add_argument("--name", default="recorded_like", help="dataset name in the command")
+    args = parser.parse_args(argv)
+    config = FixtureConfig(n_per_class_session=args.per_class_session)
+    fixture = write_recorded_like(args.folder, np.random.default_rng(args.seed), config)
+    print(f"wrote {len(fixture.files)} SYNTHETIC files, {sum(fixture.lines.values())} lines")
+    print(shlex.join(["taskgrasp", *fixture.import_argv(args.name)]))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
