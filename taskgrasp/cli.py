@@ -305,7 +305,8 @@ def _glove_card(args, folder: Path, result) -> str:
         + ", ".join(layout.sensors),
         "- sensor groups: "
         + ("; ".join(f"{g}: {', '.join(m)}" for g, m in layout.groups.items()) or "none"),
-        f"- IMUs (quaternions w, x, y, z; as recorded, interpolated when resampled): {', '.join(layout.imu) or 'none'}",
+        "- IMUs (quaternions w, x, y, z; as recorded, interpolated when resampled): "
+        + (", ".join(layout.imu) or "none"),
         f"- rate: {'as recorded' if args.keep_rate else f'resampled to {args.rate_hz:g} Hz'}",
         "",
         "The layout (sensor names, groups, IMUs, label kind) is in the schema metadata of every "
