@@ -10,13 +10,25 @@ import pandas as pd
 import pyarrow as pa
 import pytest
 
+from taskgrasp.data.glove_layout import GloveLayout, glove_recordings_schema
+from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.schemas import GLOVE_SENSORS, GLOVE_TRAJECTORIES
+from taskgrasp.data.store import DatasetStore
 from taskgrasp.recognition.glove_import import (
     GloveCsvOptions,
     GloveImportError,
     import_glove_csv,
 )
 from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
+from taskgrasp.recognition.hausdorff import pairwise_trajectory_distances
+from taskgrasp.recognition.recorded_fixture import (
+    PINNED,
+    SENSORS,
+    STUCK,
+    SWITCH,
+    FixtureConfig,
+    write_recorded_like,
+)
 
 PATTERN = r"(?P<subject>s\d+)_(?P<object>\w+)_t(?P<trial>\d+)\.csv"
 RAW_12BIT = GloveCsvOptions(raw_range=(0, 4095), filename_pattern=PATTERN)
@@ -221,9 +233,12 @@ BAD_FILES = {
     "header_only": (_header() + "\n", "no data rows"),
     "too_few_columns": (
         ",".join(GLOVE_SENSORS[:13]) + ("\n" + ",".join(["1"] * 13)) * 2,
-        "expected 14",
+        "but the first file has",
     ),
-    "ragged_row": (_header() + "\n" + _row() + "\n" + _row() + ",5\n", "well-formed CSV"),
+    "ragged_row": (
+        _header() + "\n" + _row() + "\n" + _row() + ",5\n",
+        "different number of fields",
+    ),
     "nan_value": (
         _header() + "\n" + _row() + "\n" + _row().replace("100", "NaN", 1) + "\n",
         "missing value",
@@ -232,7 +247,10 @@ BAD_FILES = {
         _header() + "\n" + _row() + "\n" + _row().replace("100", "abc", 1) + "\n",
         "non-numeric",
     ),
-    "out_of_range": (_header() + "\n" + _row() + "\n" + _row("5000") + "\n", "outside raw_range"),
+    "out_of_range": (
+        _header() + "\n" + _row() + "\n" + _row("5000") + "\n",
+        "outside the raw range",
+    ),
     "one_frame": (_header() + "\n" + _row() + "\n", "at least 2 frames"),
 }
 
@@ -270,11 +288,12 @@ def test_undecodable_and_label_and_time_problems_are_skipped(tmp_path):
     reasons = dict((p.name, r) for p, r in result.skipped)
     assert "binary.csv" in reasons["binary.csv"] and "UTF-8" in reasons["binary.csv"]
     assert "did you mean 'small_wrap'" in reasons["typo.csv"]
-    assert "grasp-type sub-folder" in reasons["top_level.csv"]
+    assert "class sub-folder" in reasons["top_level.csv"]
     with_time = import_glove_csv(tmp_path, options)
     assert [p.name for p in with_time.imported] == ["timed.csv"]
     reasons = dict((p.name, r) for p, r in with_time.skipped)
-    assert "strictly increasing" in reasons["backwards.csv"]
+    assert "resets or goes back" in reasons["backwards.csv"]
+    assert "--time-resets split" in reasons["backwards.csv"]
     assert "data row 4" in reasons["backwards.csv"]
     assert "no column 't'" in reasons["s01_pen_t02.csv"]
 
@@ -286,15 +305,16 @@ def test_reject_mode_raises_naming_the_file(tmp_path):
     with pytest.raises(GloveImportError, match=re.escape("s09_coin_t01.csv")) as info:
         import_glove_csv(tmp_path, GloveCsvOptions(raw_range=(0, 4095), on_error="reject"))
     assert info.value.path == bad
-    assert "outside raw_range (0, 4095)" in str(info.value)
-    assert "on_error='skip'" in str(info.value)
+    assert "outside the raw range (0, 4095)" in str(info.value)
+    assert "--on-error skip" not in str(info.value)  # a value problem: the fix is the range
+    assert "--raw-range" in str(info.value) and "(a problem of this file)" in str(info.value)
     assert isinstance(info.value, ValueError)
 
 
 def test_nothing_imported_is_an_error(tmp_path):
     (tmp_path / "tripod").mkdir()
     (tmp_path / "tripod" / "a.csv").write_text("")
-    with pytest.raises(GloveImportError, match="no glove CSV .* could be imported"):
+    with pytest.raises(GloveImportError, match="no glove file .* could be imported"):
         import_glove_csv(tmp_path, GloveCsvOptions(on_error="skip"))
     with pytest.raises(GloveImportError, match="no files matching"):
         import_glove_csv(tmp_path / "tripod", GloveCsvOptions(file_glob="*.tsv"))
@@ -371,20 +391,26 @@ def test_round_trip_of_synthetic_data_through_raw_csv(tmp_path):
 @pytest.mark.parametrize(
     ("kwargs", "needle"),
     [
-        ({"label_from": "path"}, "label_from"),
-        ({"on_error": "ignore"}, "on_error"),
-        ({"sensor_columns": ["a"] * 3}, "exactly 14"),
+        ({"label_from": "path"}, "--label-from"),
+        ({"on_error": "ignore"}, "--on-error"),
+        ({"label_kind": "tool"}, "--label-kind: must be one of grasp_type, object"),
+        ({"time_resets": "wrap"}, "--time-resets"),
+        ({"sensor_columns": ["a"] * 3}, "--sensor-columns: lists a column twice"),
+        ({"imu_columns": ["a", "b", "c"]}, "four columns (w, x, y, z) per IMU"),
+        ({"columns": ["a", "b", "a"]}, "--columns: names ['a'] more than once"),
+        ({"session_from": "folder:x"}, "--session-from: folder:K"),
+        ({"session_from": "path:x"}, "--session-from: must be folder:K"),
         ({"sensor_columns": list(range(13)) + ["x"]}, "not a mix"),
         ({"sensor_columns": [0] * 14}, "twice"),
         ({"sensor_columns": list(range(-1, 13))}, "int >= 0"),
-        ({"raw_range": (4095, 0)}, "lo < hi"),
-        ({"rate_hz": 0}, "rate_hz"),
-        ({"time_scale_s": -1.0}, "time_scale_s"),
-        ({"label_from": "filename"}, "filename_pattern"),
+        ({"raw_range": (4095, 0)}, "--raw-range: must be LO HI with LO < HI"),
+        ({"rate_hz": 0}, "--rate-hz"),
+        ({"time_scale_s": -1.0}, "--time-scale-s"),
+        ({"label_from": "filename"}, "--filename-pattern: is needed"),
         ({"label_from": "filename", "filename_pattern": r"(?P<subject>\w+)\.csv"}, "grasp_type"),
         ({"filename_pattern": r"(?P<subject>\w+"}, "not a valid regular expression"),
         ({"filename_pattern": r"(?P<hand>\w+)\.csv"}, "unknown named groups"),
-        ({"allowed_grasp_types": ()}, "allowed_grasp_types"),
+        ({"allowed_grasp_types": ()}, "--allowed-grasp-types"),
     ],
 )
 def test_options_reject_bad_values(kwargs, needle):
@@ -399,3 +425,281 @@ def test_allowed_grasp_types_restrict_labels(tmp_path):
     assert set(result.table.column("grasp_type").to_pylist()) == {"tripod"}
     assert len(result.skipped) == 2
     assert all("'small_wrap' (from its folder name)" in r for _, r in result.skipped)
+
+
+# ------------------------------------------------------- recorded data (issue 16 obstacles)
+
+
+NAMES3 = ("bend_a", "bend_b", "press_c")
+
+
+def _headerless(path: Path, rows: np.ndarray, sep: str = ",", fmt: str = "{:g}") -> Path:
+    """Write ``rows`` (n, k) as a header-less text file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("".join(sep.join(fmt.format(v) for v in row) + "\n" for row in rows))
+    return path
+
+
+def _recorded_rows(n: int, seed: int, t0: float = 0.0) -> np.ndarray:
+    """counter, time (s, 10 ms), 3 raw sensors 0..1000, one IMU quaternion: shape (n, 9)."""
+    rng = np.random.default_rng(seed)
+    counter = 4680 + np.arange(n)
+    t = t0 + np.arange(n) * 0.01
+    raw = rng.integers(0, 1001, size=(n, 3))
+    half = np.linspace(0.1, 0.4, n)[:, None]
+    quat = np.hstack([np.cos(half), np.sin(half) * np.array([0.6, 0.0, 0.8])])
+    return np.column_stack([counter, t, raw, quat])
+
+
+RECORDED = GloveCsvOptions(
+    has_header=False,
+    columns=("counter", "time", *NAMES3, "imu_qw", "imu_qx", "imu_qy", "imu_qz"),
+    imu_columns=("imu_qw", "imu_qx", "imu_qy", "imu_qz"),
+    label_kind="object",
+    raw_range=(0, 1000),
+    rate_hz=None,
+)
+
+
+def test_obstacle1_default_glob_finds_txt_and_the_error_names_the_flag(tmp_path):
+    _headerless(tmp_path / "mug" / "a.txt", _recorded_rows(5, 0))
+    _headerless(tmp_path / "pen" / "b.csv", _recorded_rows(6, 1))
+    result = import_glove_csv(tmp_path, RECORDED)
+    assert [p.name for p in result.imported] == ["a.txt", "b.csv"]
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "c.dat").write_text("1,2\n")
+    with pytest.raises(GloveImportError) as info:
+        import_glove_csv(tmp_path / "other", RECORDED)
+    assert "--file-glob" in str(info.value) and "file_glob" not in str(info.value)
+    only_dat = import_glove_csv(
+        tmp_path, GloveCsvOptions(**{**vars(RECORDED), "file_glob": "**/*.txt"})
+    )
+    assert [p.name for p in only_dat.imported] == ["a.txt"]
+
+
+def test_obstacle2_object_labels_and_the_unknown_label_error(tmp_path):
+    _headerless(tmp_path / "mug" / "a.txt", _recorded_rows(5, 0))
+    grasp = GloveCsvOptions(**{**vars(RECORDED), "label_kind": "grasp_type"})
+    with pytest.raises(GloveImportError) as info:
+        import_glove_csv(tmp_path, grasp)
+    message = str(info.value)
+    assert "'mug'" in message and "--label-kind object" in message
+    assert "--allowed-grasp-types" in message and "on_error" not in message
+    assert "an option that affects all files" in message
+    table = import_glove_csv(tmp_path, RECORDED).table
+    assert set(table.column("object").to_pylist()) == {"mug"}
+    assert set(table.column("grasp_type").to_pylist()) == {""}
+    allowed = GloveCsvOptions(**{**vars(grasp), "allowed_grasp_types": ("mug",)})
+    assert set(import_glove_csv(tmp_path, allowed).table.column("grasp_type").to_pylist()) == {
+        "mug"
+    }
+
+
+def test_obstacle3_headerless_files_keep_every_line_and_their_time(tmp_path):
+    rows = _recorded_rows(40, 2, t0=12.5)
+    _headerless(tmp_path / "mug" / "a.txt", rows)
+    # without --no-header: refused, saying the file seems to have no header
+    header = GloveCsvOptions(label_kind="object", raw_range=(0, 1000))
+    with pytest.raises(GloveImportError) as info:
+        import_glove_csv(tmp_path, header)
+    assert "seems to have no header" in str(info.value)
+    assert "--no-header --columns" in str(info.value) and "'4680,12.5," in str(info.value)
+    # named fields: all 40 lines are frames, the time stamps are the file's (from 12.5 s)
+    table = import_glove_csv(tmp_path, RECORDED).table
+    assert table.num_rows == 40
+    np.testing.assert_allclose(table.column("time_s").to_numpy(), rows[:, 1] - 12.5, atol=1e-9)
+    np.testing.assert_allclose(_sensors_d(table, 3), rows[:, 2:5] / 1000, atol=1e-7)
+    # positions for everything, time included; the counter (position 0) is not a sensor
+    by_position = GloveCsvOptions(
+        has_header=False, time_column=1, sensor_columns=(2, 3, 4), label_kind="object",
+        raw_range=(0, 1000), rate_hz=None,
+    )  # fmt: skip
+    positional = import_glove_csv(tmp_path, by_position)
+    assert positional.layout.sensors == ("col2", "col3", "col4")
+    np.testing.assert_array_equal(_sensors_d(positional.table, 3), _sensors_d(table, 3))
+    np.testing.assert_array_equal(positional.table.column("time_s"), table.column("time_s"))
+    # resampled to 50 Hz from the file's own clock: 0.39 s -> 20 frames at 0.02 s
+    at_50 = import_glove_csv(tmp_path, GloveCsvOptions(**{**vars(RECORDED), "rate_hz": 50.0}))
+    np.testing.assert_allclose(at_50.table.column("time_s").to_numpy(), np.arange(20) / 50)
+    # --no-header on a file that has a header is refused too
+    _write(tmp_path / "pen" / "h.csv", pd.DataFrame(rows[:, :5], columns=["c", "t", *NAMES3]))
+    with pytest.raises(GloveImportError, match="looks like a header .* drop --no-header"):
+        import_glove_csv(tmp_path, RECORDED)
+
+
+def test_obstacle3_wrong_column_count_names_the_flag(tmp_path):
+    _headerless(tmp_path / "mug" / "a.txt", _recorded_rows(5, 0))
+    short = GloveCsvOptions(**{**vars(RECORDED), "columns": RECORDED.columns[:-1],
+                               "imu_columns": None})  # fmt: skip
+    with pytest.raises(GloveImportError, match=r"has 9 fields per line .* --columns names 8"):
+        import_glove_csv(tmp_path, short)
+
+
+def _sensors_d(table: pa.Table, d: int) -> np.ndarray:
+    return table.column("sensors").combine_chunks().flatten().to_numpy().reshape(-1, d)
+
+
+def test_obstacle4_any_sensor_count_keeps_the_users_names_and_imu(tmp_path):
+    rows = _recorded_rows(30, 3)
+    _headerless(tmp_path / "mug" / "a.txt", rows, fmt="{:.6f}")
+    result = import_glove_csv(tmp_path, RECORDED)
+    assert result.kind == "glove_recordings"
+    assert result.layout == GloveLayout(sensors=NAMES3, imu=("imu",), label_kind="object")
+    assert GloveLayout.from_schema(result.table.schema) == result.layout
+    imu = result.table.column("imu").combine_chunks().flatten().to_numpy().reshape(-1, 4)
+    written = np.array([[float(f"{v:.6f}") for v in row] for row in rows[:, 5:]])
+    np.testing.assert_array_equal(imu, written.astype(np.float32))  # as recorded, not scaled
+    # one sensor, named by a header, is a dataset too
+    one = tmp_path / "one"
+    _write(one / "pen" / "a.csv", pd.DataFrame({"Time (s)": rows[:, 1], "Palm Arch": rows[:, 2]}))
+    single = import_glove_csv(one, GloveCsvOptions(label_kind="object", raw_range=(0, 1000),
+                                                   time_column="Time (s)"))  # fmt: skip
+    assert single.layout.sensors == ("palm_arch",)
+    np.testing.assert_allclose(_sensors_d(single.table, 1)[:, 0], rows[:, 2] / 1000, atol=1e-7)
+
+
+def test_obstacle5_sessions_from_file_names_folders_or_columns(tmp_path):
+    for name in ("20240312_101500.txt", "20240319_090000.txt"):
+        _headerless(tmp_path / "mug" / name, _recorded_rows(6, len(name)))
+    by_name = GloveCsvOptions(**{**vars(RECORDED), "session_from": r"filename:(?P<session>\d{8})_"})
+    table = import_glove_csv(tmp_path, by_name).table
+    sessions = dict(zip(table.column("trajectory_id").to_pylist(),
+                        table.column("session").to_pylist(), strict=True))  # fmt: skip
+    assert sessions == {"mug/20240312_101500": "20240312", "mug/20240319_090000": "20240319"}
+    assert set(table.column("subject").to_pylist()) == {"unknown"}
+    subject = GloveCsvOptions(**{**vars(by_name), "subject_from": "value:p01"})
+    assert set(import_glove_csv(tmp_path, subject).table.column("subject").to_pylist()) == {"p01"}
+    default = import_glove_csv(
+        tmp_path, GloveCsvOptions(**{**vars(RECORDED), "default_session": "s1"})
+    )
+    assert set(default.table.column("session").to_pylist()) == {"s1"}
+    nested = tmp_path / "nested"
+    _headerless(nested / "day1" / "mug" / "a.txt", _recorded_rows(6, 0))
+    _headerless(nested / "day2" / "mug" / "a.txt", _recorded_rows(6, 1))
+    folder = import_glove_csv(
+        nested, GloveCsvOptions(**{**vars(RECORDED), "session_from": "folder:0"})
+    )
+    assert sorted(set(folder.table.column("session").to_pylist())) == ["day1", "day2"]
+    assert set(folder.table.column("object").to_pylist()) == {"mug"}
+    with pytest.raises(GloveImportError, match=r"--session-from folder:3 does not exist"):
+        import_glove_csv(nested, GloveCsvOptions(**{**vars(RECORDED), "session_from": "folder:3"}))
+
+
+def test_delimiters_are_detected_per_file(tmp_path):
+    rows = _recorded_rows(12, 4)
+    for name, sep in (("comma", ","), ("comma_space", ", "), ("tab", "\t"), ("spaces", "   ")):
+        _headerless(tmp_path / "mug" / f"{name}.txt", rows, sep=sep, fmt="{:.6f}")
+    result = import_glove_csv(tmp_path, RECORDED)
+    assert sorted(r.delimiter for r in result.reports) == sorted([",", ",", "\t", r"\s+"])
+    sensors = _sensors_d(result.table, 3).reshape(4, 12, 3)
+    for k in range(1, 4):
+        np.testing.assert_array_equal(sensors[k], sensors[0])
+    forced = GloveCsvOptions(**{**vars(RECORDED), "delimiter": "tab", "on_error": "skip"})
+    assert [p.name for p in import_glove_csv(tmp_path, forced).imported] == ["tab.txt"]
+
+
+def test_time_units_resets_and_gaps(tmp_path):
+    rows = _recorded_rows(20, 5)
+    rows[:, 1] *= 1000.0  # ms
+    gap = np.delete(rows, range(8, 13), axis=0)  # 5 packets lost: a 60 ms step
+    _headerless(tmp_path / "mug" / "gap.txt", gap)
+    reset = np.vstack([rows[:10], rows[:10]])  # the clock restarts mid-file
+    _headerless(tmp_path / "pen" / "reset.txt", reset)
+    ms = {**vars(RECORDED), "time_scale_s": 0.001}
+    with pytest.raises(
+        GloveImportError, match=r"reset\.txt.* resets or goes back.*--time-resets split"
+    ):
+        import_glove_csv(tmp_path, GloveCsvOptions(**ms))
+    result = import_glove_csv(tmp_path, GloveCsvOptions(**{**ms, "time_resets": "split"}))
+    ids = sorted(set(result.table.column("trajectory_id").to_pylist()))
+    assert ids == ["mug/gap", "pen/reset#run1", "pen/reset#run2"]
+    assert result.table.num_rows == 15 + 20  # every line is a frame (--keep-rate)
+    report = {r.path.name: r for r in result.reports}
+    assert (report["gap.txt"].gaps, report["gap.txt"].lost_packets) == (1, 5)
+    assert report["gap.txt"].longest_gap_s == pytest.approx(0.06)
+    assert (report["reset.txt"].runs, report["reset.txt"].gaps) == (2, 0)
+    # resampled at 100 Hz, the gap is interpolated: 0.19 s -> 20 frames
+    _headerless(tmp_path / "gap_only" / "mug" / "gap.txt", gap)
+    resampled = import_glove_csv(tmp_path / "gap_only", GloveCsvOptions(**{**ms, "rate_hz": 100.0}))
+    assert resampled.table.num_rows == 20
+    with pytest.raises(GloveImportError, match=r"gap of 0\.06 s, longer than --max-gap-s 0\.05"):
+        import_glove_csv(tmp_path, GloveCsvOptions(**{**ms, "time_resets": "split",
+                                                      "max_gap_s": 0.05}))  # fmt: skip
+
+
+def test_layout_survives_the_store_round_trip(tmp_path):
+    layout = GloveLayout(sensors=NAMES3, groups={"bend": ("bend_a", "bend_b")}, imu=("hand",),
+                         label_kind="object")  # fmt: skip
+    _headerless(tmp_path / "rec" / "mug" / "a.txt", _recorded_rows(8, 6))
+    options = GloveCsvOptions(**{**vars(RECORDED), "sensor_groups": {"bend": ("bend_a", "bend_b")},
+                                 "imu_names": ("hand",)})  # fmt: skip
+    result = import_glove_csv(tmp_path / "rec", options)
+    assert result.layout == layout and result.schema.equals(glove_recordings_schema(layout))
+    store = DatasetStore(tmp_path / "store")
+    store.write("rec", "1.0.0", result.table, kind=result.kind, schema=result.schema,
+                provenance=Provenance("test", "synthetic"))  # fmt: skip
+    assert GloveLayout.from_schema(store.load("rec@1.0.0").schema) == layout
+    assert GloveLayout.from_schema(store.load("rec", columns=["sensors"]).schema) == layout
+    assert GloveLayout.from_schema(store.verify("rec@1.0.0").schema) == layout
+    assert store.load("rec").equals(result.table)
+
+
+def _knn_accuracy(D: np.ndarray, train: np.ndarray, test: np.ndarray, y: np.ndarray) -> float:
+    """5-NN (majority, ties to the alphabetically first label) accuracy on ``test``."""
+    sub = D[np.ix_(test, train)].copy()
+    if np.array_equal(train, test):
+        np.fill_diagonal(sub, np.inf)  # leave-one-out
+    near = y[train][np.argsort(sub, axis=1, kind="stable")[:, :5]]
+    votes = [max(sorted(set(row)), key=list(row).count) for row in near]
+    return float(np.mean(np.array(votes) == y[test]))
+
+
+def test_recorded_fixture_separates_classes_once_the_broken_channels_are_dropped(tmp_path):
+    """Raw Hausdorff 5-NN on the SYNTHETIC fixture (96 files, seed 7): the classes separate
+    well without the pinned, stuck and switch channels (leave-one-out 0.958, across sessions
+    0.938 / 0.979), and the session-pinned channel ruins training on one session and testing
+    on the other with all 23 channels (0.25 / 0.17)."""
+    fixture = write_recorded_like(tmp_path, np.random.default_rng(7), FixtureConfig(8))
+    options = GloveCsvOptions(
+        has_header=False, columns=fixture.columns, imu_columns=fixture.imu_columns,
+        label_kind="object", raw_range=(0, 1000), session_from=r"filename:(?P<session>\d{8})_",
+    )  # fmt: skip
+    frame = import_glove_csv(tmp_path, options).table.to_pandas()
+    groups = list(frame.groupby("trajectory_id"))
+    trajectories = [np.stack(rows["sensors"]).astype(float) for _, rows in groups]
+    y = np.array([rows["object"].iloc[0] for _, rows in groups])
+    session = np.array([rows["session"].iloc[0] for _, rows in groups])
+    assert len(trajectories) == 96 and sorted(set(session)) == ["20240312", "20240319"]
+    keep = [i for i, s in enumerate(SENSORS) if s not in (PINNED, STUCK, SWITCH)]
+    every = np.ones(len(y), bool)
+    a, b = session == "20240312", session == "20240319"
+    screened = pairwise_trajectory_distances([x[:, keep] for x in trajectories])
+    assert _knn_accuracy(screened, every, every, y) >= 0.9
+    assert _knn_accuracy(screened, a, b, y) >= 0.85 and _knn_accuracy(screened, b, a, y) >= 0.85
+    raw = pairwise_trajectory_distances(trajectories)
+    assert _knn_accuracy(raw, a, b, y) <= 0.5 and _knn_accuracy(raw, b, a, y) <= 0.5
+
+
+def test_trailing_separator_bom_and_crlf_add_no_field(tmp_path):
+    rows = _recorded_rows(6, 8)
+    text = "".join(", ".join(f"{v:g}" for v in row) + ", \r\n" for row in rows)
+    (tmp_path / "mug").mkdir()
+    (tmp_path / "mug" / "a.txt").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    table = import_glove_csv(tmp_path, RECORDED).table
+    assert table.num_rows == 6
+    np.testing.assert_allclose(_sensors_d(table, 3), rows[:, 2:5] / 1000, atol=1e-7)
+
+
+def test_quaternion_sign_flips_are_aligned_before_resampling(tmp_path):
+    rows = _recorded_rows(20, 9)
+    rows[10:, 5:] *= -1.0  # the same rotations, the other sign: a naive mean would pass 0
+    _headerless(tmp_path / "mug" / "a.txt", rows, fmt="{:.9f}")
+    kept = import_glove_csv(tmp_path, RECORDED).table
+    imu_kept = kept.column("imu").combine_chunks().flatten().to_numpy().reshape(-1, 4)
+    np.testing.assert_allclose(imu_kept, rows[:, 5:], atol=1e-7)  # as recorded
+    at_200 = import_glove_csv(tmp_path, GloveCsvOptions(**{**vars(RECORDED), "rate_hz": 200.0}))
+    q = at_200.table.column("imu").combine_chunks().flatten().to_numpy().reshape(-1, 4)
+    assert len(q) == 39
+    np.testing.assert_allclose(q[::2], rows[:, 5:] * np.where(np.arange(20) < 10, 1, -1)[:, None],
+                               atol=1e-6)  # fmt: skip
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-3)  # no collapse to 0
