@@ -19,6 +19,7 @@ from tabulate import tabulate
 from taskgrasp import paths
 from taskgrasp.catalog import build_dataset, load_recipe
 from taskgrasp.data.errors import DatasetError, DatasetExistsError
+from taskgrasp.data.glove_layout import GLOVE_KINDS, GloveLayout
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import DatasetRef
 from taskgrasp.data.store import DatasetStore
@@ -102,7 +103,20 @@ def cmd_show(args) -> int:
         distinct = len(pc.unique(table[f.name])) if f.name in text_columns else ""
         rows.append([f.name, str(f.type), "yes" if f.nullable else "no", distinct])
     print(tabulate(rows, headers=["column", "type", "nullable", "distinct values"]))
+    if manifest.kind in GLOVE_KINDS:
+        _print_glove_layout(GloveLayout.from_schema(manifest.schema))
     return 0
+
+
+def _print_glove_layout(layout: GloveLayout) -> None:
+    """The glove's own channels: what recognition, figures and the report call them."""
+    print(
+        f"\nlabels: {layout.label_kind}  sensors ({layout.n_sensors}): {', '.join(layout.sensors)}"
+    )
+    for group, members in layout.groups.items():
+        print(f"  group {group}: {', '.join(members)}")
+    if layout.imu:
+        print(f"IMUs ({len(layout.imu)}, quaternion w x y z each): {', '.join(layout.imu)}")
 
 
 def cmd_verify(args) -> int:

@@ -203,6 +203,15 @@ def test_recorded_fixture_imports_every_file_line_and_session(recorded):
     assert sorted({s for s in fixture.sessions.values()}) == ["20240312", "20240319"]
 
 
+def test_show_prints_the_gloves_own_channels(recorded, capsys):
+    _, store, _ = recorded
+    assert cli.main(["--root", store.root, "datasets", "show", "fx@1.0.0"]) == 0
+    out = capsys.readouterr().out
+    assert f"labels: object  sensors (23): {', '.join(SENSORS)}" in out
+    assert "IMUs (2, quaternion w x y z each): hand, forearm" in out
+    assert "fixed_size_list<item: float>[23]" in out and "little_mp" in out
+
+
 def test_recorded_fixture_resampled_with_gaps_reported(recorded):
     fixture, store, outputs = recorded
     resampled = _per_trajectory(store.load("fx@1.0.0"))
