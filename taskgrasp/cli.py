@@ -284,11 +284,16 @@ def _gap_lines(result, folder: Path) -> list[str]:
     """One line per imported file with gaps, lost packets or split runs."""
     lines = []
     for r in result.reports:
-        if r.gaps or r.lost_packets or r.runs > 1:
+        if r.gaps or r.lost_packets or r.runs > 1 or r.clock_repairs:
             lines.append(
                 f"{r.path.relative_to(folder).as_posix()}: {r.lines} lines, {r.gaps} gaps "
                 f"(longest step {r.longest_gap_s:.3g} s, interpolated), {r.lost_packets} lost "
                 f"packets, {r.runs} run(s)"
+                + (
+                    f", {r.clock_repairs} time stamps not increasing (continued)"
+                    if r.clock_repairs
+                    else ""
+                )  # fmt: skip
             )
     return lines
 
@@ -605,10 +610,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     glove.add_argument(
         "--time-resets",
-        choices=["refuse", "split"],
-        default="refuse",
-        help="a time stamp that resets or goes back in a file: an error (default) or the start "
-        "of a new run (trajectory <id>#run<k>)",
+        choices=["continue", "split", "refuse"],
+        default="continue",
+        help="a time stamp that resets, goes back or repeats in a file: one median step of the "
+        "file's clock, counted per file (default), the start of a new run (trajectory "
+        "<id>#run<k>), or an error",
     )
     glove.add_argument(
         "--max-gap-s",

@@ -28,8 +28,9 @@ one hemisphere (q and -q are one rotation), without renormalising. The recording
 resampled by linear interpolation onto ``t0 + k / rate_hz``. Gaps (a step longer than 1.5
 times the file's median step) are reported per file and interpolated over up to
 ``max_gap_s``; a longer gap is an error for the file. A time stamp that does not increase (a
-reset or a step back) is refused, or, with ``time_resets="split"``, starts a new run, each run
-its own trajectory ``<id>#run<k>``.
+reset, a step back or a repeated stamp) is by default taken as one median step of the file's
+clock (``time_resets="continue"``: the frames keep their order and the repairs are counted per
+file); ``"split"`` makes each run its own trajectory ``<id>#run<k>``; ``"refuse"`` is an error.
 
 Output kind: a table with exactly the legacy 14-sensor layout (header names equal to
 GLOVE_SENSORS, grasp-type labels, no IMU, no session source) is a ``glove_trajectories``
@@ -68,7 +69,7 @@ __all__ = [
 
 _LABEL_SOURCES = ("folder", "column", "filename")
 _ON_ERROR = ("skip", "reject")
-_TIME_RESETS = ("refuse", "split")
+_TIME_RESETS = ("continue", "split", "refuse")
 _PATTERN_GROUPS = frozenset({"subject", "session", "object", "grasp_type", "trial"})
 _INT16_MAX = 32767
 #: A step longer than this many median steps is a gap.
@@ -164,9 +165,10 @@ class GloveCsvOptions:
         jumps > 1) are reported per file. Never a sensor.
     time_scale_s : float
         Seconds per time unit (``--time-unit ms`` gives 0.001).
-    time_resets : {"refuse", "split"}
-        A time stamp that does not increase: an error for the file, or the start of a new run
-        (trajectory ``<id>#run<k>``).
+    time_resets : {"continue", "split", "refuse"}
+        A time stamp that does not increase: one median step of the file's clock (the clock
+        restarted or stalled; counted in :attr:`FileReport.clock_repairs`), the start of a new
+        run (trajectory ``<id>#run<k>``), or an error for the file.
     input_rate_hz : float
         Sampling rate of files without a time column, Hz.
     rate_hz : float or None
@@ -210,7 +212,7 @@ class GloveCsvOptions:
     time_column: Column | None = None
     counter_column: Column | None = None
     time_scale_s: float = 1.0
-    time_resets: str = "refuse"
+    time_resets: str = "continue"
     input_rate_hz: float = 100.0
     rate_hz: float | None = 100.0
     max_gap_s: float | None = None
@@ -477,6 +479,9 @@ class FileReport:
         Longest step between samples, s.
     lost_packets : int
         Packets missing by the counter (0 without a counter column).
+    clock_repairs : int
+        Time stamps that did not increase, each taken as one median step
+        (``time_resets="continue"``).
     """
 
     path: Path
@@ -486,6 +491,7 @@ class FileReport:
     gaps: int
     longest_gap_s: float
     lost_packets: int
+    clock_repairs: int = 0
 
 
 @dataclass(frozen=True)
@@ -648,6 +654,22 @@ def _time_stamps(frame: pd.DataFrame, options: GloveCsvOptions) -> np.ndarray:
     return _numeric(frame[name], f"time column {name!r}") * options.time_scale_s
 
 
+def _continued_clock(t: np.ndarray) -> tuple[np.ndarray, int]:
+    """``t`` with every step that does not increase replaced by the median increasing step
+    (a clock that restarted or stalled), and the number of steps replaced."""
+    steps = np.diff(t)
+    bad = steps <= 0
+    if not bad.any():
+        return t, 0
+    forward = steps[~bad]
+    if not forward.size:
+        raise FileProblem(
+            "has no increasing time stamp", "name the right --time-column, or drop it"
+        )
+    steps = np.where(bad, np.median(forward), steps)
+    return np.concatenate([t[:1], t[0] + np.cumsum(steps)]), int(bad.sum())
+
+
 def _runs(t: np.ndarray, options: GloveCsvOptions) -> list[slice]:
     """Slices of strictly increasing time (one unless time resets are split)."""
     back = np.flatnonzero(np.diff(t) <= 0) + 1
@@ -656,7 +678,7 @@ def _runs(t: np.ndarray, options: GloveCsvOptions) -> list[slice]:
         raise FileProblem(
             f"has time {t[row - 1]:g} s at data row {row}, not after {t[row - 2]:g} s at row "
             f"{row - 1} (the time stamp resets or goes back)",
-            "pass --time-resets split to make each run its own trajectory, or repair the file",
+            "pass --time-resets continue (one clock) or split (one trajectory per run)",
         )
     edges = [0, *back.tolist(), len(t)]
     runs = [slice(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True)]
@@ -878,6 +900,9 @@ def _parse_file(
         else None
     )
     t = _time_stamps(frame, options)
+    repairs = 0
+    if options.time_resets == "continue":
+        t, repairs = _continued_clock(t)
     runs = _runs(t, options)
     n_gaps, longest = _gaps(t, runs, options)
     base = rel.with_suffix("").as_posix()
@@ -901,7 +926,7 @@ def _parse_file(
             )
         )
     report = FileReport(
-        path, len(frame), sep, len(runs), n_gaps, longest, _lost_packets(frame, options)
+        path, len(frame), sep, len(runs), n_gaps, longest, _lost_packets(frame, options), repairs
     )
     return recordings, report
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pyarrow as pa
+import pyarrow.compute as pc
 import pytest
 
 from taskgrasp.data.glove_layout import GloveLayout, glove_recordings_schema
@@ -282,7 +283,9 @@ def test_undecodable_and_label_and_time_problems_are_skipped(tmp_path):
     timed = pd.DataFrame(_raw(4, 0), columns=GLOVE_SENSORS)
     timed.insert(0, "t", [0.0, 0.01, 0.02, 0.03])
     _write(tmp_path / "tripod" / "timed.csv", timed)
-    options = GloveCsvOptions(raw_range=(0, 4095), time_column="t", on_error="skip")
+    options = GloveCsvOptions(
+        raw_range=(0, 4095), time_column="t", on_error="skip", time_resets="refuse"
+    )
     # the good files have no "t" column: they are skipped too, naming the missing column
     result = import_glove_csv(tmp_path, GloveCsvOptions(raw_range=(0, 4095), on_error="skip"))
     reasons = dict((p.name, r) for p, r in result.skipped)
@@ -293,7 +296,7 @@ def test_undecodable_and_label_and_time_problems_are_skipped(tmp_path):
     assert [p.name for p in with_time.imported] == ["timed.csv"]
     reasons = dict((p.name, r) for p, r in with_time.skipped)
     assert "resets or goes back" in reasons["backwards.csv"]
-    assert "--time-resets split" in reasons["backwards.csv"]
+    assert "--time-resets continue (one clock) or split" in reasons["backwards.csv"]
     assert "data row 4" in reasons["backwards.csv"]
     assert "no column 't'" in reasons["s01_pen_t02.csv"]
 
@@ -607,9 +610,17 @@ def test_time_units_resets_and_gaps(tmp_path):
     _headerless(tmp_path / "pen" / "reset.txt", reset)
     ms = {**vars(RECORDED), "time_scale_s": 0.001}
     with pytest.raises(
-        GloveImportError, match=r"reset\.txt.* resets or goes back.*--time-resets split"
+        GloveImportError, match=r"reset\.txt.* resets or goes back.*--time-resets continue"
     ):
-        import_glove_csv(tmp_path, GloveCsvOptions(**ms))
+        import_glove_csv(tmp_path, GloveCsvOptions(**{**ms, "time_resets": "refuse"}))
+    # the default continues the clock: one trajectory, one repaired stamp, 10 ms steps
+    kept = import_glove_csv(tmp_path, GloveCsvOptions(**ms))
+    report = {r.path.name: r for r in kept.reports}
+    assert (report["reset.txt"].runs, report["reset.txt"].clock_repairs) == (1, 1)
+    assert report["gap.txt"].clock_repairs == 0
+    reset_rows = kept.table.filter(pc.equal(kept.table["trajectory_id"], "pen/reset"))
+    np.testing.assert_allclose(np.diff(reset_rows["time_s"].to_numpy()), 0.01, atol=1e-9)
+    assert reset_rows.num_rows == 20
     result = import_glove_csv(tmp_path, GloveCsvOptions(**{**ms, "time_resets": "split"}))
     ids = sorted(set(result.table.column("trajectory_id").to_pylist()))
     assert ids == ["mug/gap", "pen/reset#run1", "pen/reset#run2"]
