@@ -284,18 +284,19 @@ def _gap_lines(result, folder: Path) -> list[str]:
     """One line per imported file with gaps, lost packets or split runs."""
     lines = []
     for r in result.reports:
-        if r.gaps or r.lost_packets or r.runs > 1 or r.clock_repairs:
+        if r.gaps or r.lost_packets or r.runs > 1 or r.clock_repairs or r.truncated_last_line:
             lines.append(
                 f"{r.path.relative_to(folder).as_posix()}: {r.lines} lines, {r.gaps} gaps "
                 f"(longest step {r.longest_gap_s:.3g} s, interpolated), {r.lost_packets} lost "
-                f"packets, {r.runs} run(s)"
-                + (
-                    f", {r.clock_repairs} time stamps not increasing (continued)"
-                    if r.clock_repairs
-                    else ""
-                )  # fmt: skip
+                f"packets, {r.runs} run(s)" + _repairs(r)
             )
     return lines
+
+
+def _repairs(r) -> str:
+    """What the importer repaired in one file (empty if nothing)."""
+    out = f", {r.clock_repairs} time stamps not increasing (continued)" if r.clock_repairs else ""
+    return out + (", a cut-off last line dropped" if r.truncated_last_line else "")
 
 
 def _print_gaps(result, folder: Path, max_lines: int = 10) -> None:

@@ -482,6 +482,8 @@ class FileReport:
     clock_repairs : int
         Time stamps that did not increase, each taken as one median step
         (``time_resets="continue"``).
+    truncated_last_line : bool
+        The last line was cut off (fewer fields) and dropped; it is not in ``lines``.
     """
 
     path: Path
@@ -492,6 +494,7 @@ class FileReport:
     longest_gap_s: float
     lost_packets: int
     clock_repairs: int = 0
+    truncated_last_line: bool = False
 
 
 @dataclass(frozen=True)
@@ -889,7 +892,9 @@ def _identity(frame: pd.DataFrame, rel: Path, options: GloveCsvOptions) -> dict:
 def _parse_file(
     path: Path, rel: Path, options: GloveCsvOptions
 ) -> tuple[list[_Recording], FileReport]:
-    frame, sep = read_fields(path, options.has_header, options.columns, options.delimiter)
+    frame, sep, truncated = read_fields(
+        path, options.has_header, options.columns, options.delimiter
+    )
     ident = _identity(frame, rel, options)
     names = _sensor_columns(frame, options)
     imu_cols = [_column(frame, c, "imu_columns") for c in options.imu_columns or ()]
@@ -926,8 +931,9 @@ def _parse_file(
             )
         )
     report = FileReport(
-        path, len(frame), sep, len(runs), n_gaps, longest, _lost_packets(frame, options), repairs
-    )
+        path, len(frame), sep, len(runs), n_gaps, longest, _lost_packets(frame, options), repairs,
+        truncated,
+    )  # fmt: skip
     return recordings, report
 
 

@@ -116,8 +116,9 @@ def _check_header(first: str, fields: list[str], has_header: bool) -> None:
 
 def read_fields(
     path: Path, has_header: bool, columns: tuple[str, ...] | None, delimiter: str
-) -> tuple[pd.DataFrame, str]:
-    """All fields of one file, named; and the delimiter used.
+) -> tuple[pd.DataFrame, str, bool]:
+    """All fields of one file, named; the delimiter used; whether a cut-off last line was
+    dropped.
 
     Parameters
     ----------
@@ -139,6 +140,9 @@ def read_fields(
         One row per data line (blank lines are not frames), columns named as above.
     delimiter : str
         The separator used (``r"\\s+"`` for whitespace).
+    truncated : bool
+        The last line had fewer fields than the others (a recording stopped mid-line) and was
+        dropped; every other line is complete.
 
     Raises
     ------
@@ -189,6 +193,9 @@ def read_fields(
         ) from None
     if trailing and frame.shape[1] == len(fields) + 1 and frame.iloc[:, -1].isna().all():
         frame = frame.iloc[:, :-1]
+    truncated = _cut_off_last_line(frame)
+    if truncated:
+        frame = frame.iloc[:-1]
     if len(frame) == 0:
         raise FileProblem("has a header but no data rows", "remove it or pass --on-error skip")
     if columns is not None:
@@ -199,4 +206,12 @@ def read_fields(
         frame.columns = [sanitise_name(c) for c in frame.columns]
     else:
         frame.columns = [f"col{i}" for i in range(frame.shape[1])]
-    return frame, sep
+    return frame, sep, truncated
+
+
+def _cut_off_last_line(frame: pd.DataFrame) -> bool:
+    """Whether only the last row misses values (the recorder stopped while writing it)."""
+    if len(frame) < 2:
+        return False
+    missing = frame.isna().to_numpy()
+    return bool(missing[-1].any() and not missing[:-1].any())

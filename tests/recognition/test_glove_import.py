@@ -714,3 +714,21 @@ def test_quaternion_sign_flips_are_aligned_before_resampling(tmp_path):
     np.testing.assert_allclose(q[::2], rows[:, 5:] * np.where(np.arange(20) < 10, 1, -1)[:, None],
                                atol=1e-6)  # fmt: skip
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-3)  # no collapse to 0
+
+
+def test_a_cut_off_last_line_is_dropped_and_reported_but_a_hole_elsewhere_is_refused(tmp_path):
+    rows = _recorded_rows(12, 3)
+    path = _headerless(tmp_path / "rec" / "mug" / "stopped.txt", rows)
+    with path.open("a") as out:
+        out.write("4692,0.12,517,3")  # the recorder stopped while writing this line
+    result = import_glove_csv(tmp_path / "rec", RECORDED)
+    (report,) = result.reports
+    assert report.truncated_last_line and report.lines == 12 and result.table.num_rows == 12
+    np.testing.assert_allclose(
+        np.stack(result.table["sensors"].to_numpy(zero_copy_only=False))[-1], rows[-1, 2:5] / 1000
+    )
+    holed = rows.astype(object)
+    holed[5, 3] = ""
+    _headerless(tmp_path / "hole" / "mug" / "hole.txt", holed, fmt="{}")
+    with pytest.raises(GloveImportError, match=r"hole\.txt.*missing value.*data row 6"):
+        import_glove_csv(tmp_path / "hole", RECORDED)
