@@ -193,7 +193,7 @@ def read_fields(
         ) from None
     if trailing and frame.shape[1] == len(fields) + 1 and frame.iloc[:, -1].isna().all():
         frame = frame.iloc[:, :-1]
-    truncated = _cut_off_last_line(frame)
+    truncated = len(frame) > 1 and _field_count(_last_line(text), sep) < len(fields)
     if truncated:
         frame = frame.iloc[:-1]
     if len(frame) == 0:
@@ -209,9 +209,11 @@ def read_fields(
     return frame, sep, truncated
 
 
-def _cut_off_last_line(frame: pd.DataFrame) -> bool:
-    """Whether only the last row misses values (the recorder stopped while writing it)."""
-    if len(frame) < 2:
-        return False
-    missing = frame.isna().to_numpy()
-    return bool(missing[-1].any() and not missing[:-1].any())
+def _last_line(text: str) -> str:
+    """The last non-blank line (where a recorder that stopped mid-line leaves fewer fields)."""
+    return next((line for line in reversed(text.splitlines()) if line.strip()), "")
+
+
+def _field_count(line: str, sep: str) -> int:
+    fields = _split(line, sep)
+    return len(fields) - 1 if len(fields) > 1 and fields[-1] == "" else len(fields)
