@@ -14,8 +14,14 @@ Methods (:data:`METHODS`, name -> factory returning an unfitted Pipeline):
 ``lda_final_pose_knn``
     The dissertation's baseline: LDA on the final grasp pose reduced to 3 dimensions, kNN
     (k = 5) in that space.
+``final_pose_knn``
+    kNN (k = 5, Euclidean) on the final grasp pose.
 ``lda_final_pose``
     LDA's own classifier on the full final pose.
+
+Every method takes ``preprocess`` (:class:`GlovePreprocessor`) and ``screen``
+(:class:`~taskgrasp.recognition.screening.ChannelScreen`: drop flagged channels, scale),
+both fitted on the training trajectories only.
 """
 
 from __future__ import annotations
@@ -33,10 +39,12 @@ from sklearn.utils.validation import check_is_fitted
 from taskgrasp.recognition.hausdorff import pairwise_trajectory_distances
 from taskgrasp.recognition.lpp import LocalityPreservingProjection
 from taskgrasp.recognition.preprocessing import GlovePreprocessor
+from taskgrasp.recognition.screening import ChannelScreen
 from taskgrasp.recognition.trajectories import as_trajectory_array, final_poses, stack_frames
 
 __all__ = [
     "DISSERTATION_CONFIG",
+    "CappedLDA",
     "METHODS",
     "FinalPose",
     "TrajectoryKNNClassifier",
@@ -128,6 +136,44 @@ class FinalPose(TransformerMixin, BaseEstimator):
         return final_poses(X)
 
 
+class CappedLDA(LinearDiscriminantAnalysis):
+    """LDA whose dimension is capped at what a training fold allows, with a note.
+
+    LDA has at most ``min(n_features, n_classes - 1)`` discriminant directions; a training fold
+    that holds fewer classes than ``n_components + 1`` (e.g. 3 classes for LDA(3)) would make
+    :class:`~sklearn.discriminant_analysis.LinearDiscriminantAnalysis` raise. This one fits
+    with the capped dimension and says so in ``note_`` ("" when not capped).
+
+    Attributes
+    ----------
+    n_components_used_ : int or None
+    note_ : str
+    """
+
+    def fit(self, X, y):
+        wanted = self.n_components
+        allowed = min(np.shape(X)[1], len(np.unique(y)) - 1)
+        self.note_ = ""
+        if allowed < 1:
+            raise ValueError(
+                f"LDA needs at least 2 classes in the training part; it holds {len(np.unique(y))}"
+            )
+        if wanted is not None and wanted > allowed:
+            self.note_ = (
+                f"LDA dimension capped at {allowed} (asked {wanted}): the training part has "
+                f"{len(np.unique(y))} classes and {np.shape(X)[1]} features"
+            )
+            self.n_components = allowed
+            try:
+                super().fit(X, y)
+            finally:
+                self.n_components = wanted
+        else:
+            super().fit(X, y)
+        self.n_components_used_ = self.transform(np.asarray(X)[:1]).shape[1]
+        return self
+
+
 class TrajectoryKNNClassifier(ClassifierMixin, BaseEstimator):
     """kNN over trajectories: a pairwise trajectory distance + ``KNeighborsClassifier``.
 
@@ -180,16 +226,20 @@ class TrajectoryKNNClassifier(ClassifierMixin, BaseEstimator):
         return self.knn_.predict_proba(self.distances(X))
 
 
-def _prep_step(preprocess: bool | dict) -> list:
-    if preprocess is False or preprocess is None:
-        return []
-    options = {} if preprocess is True else dict(preprocess)
-    return [("prep", GlovePreprocessor(**options))]
+def _prep_step(preprocess: bool | dict, screen: bool | dict = False) -> list:
+    """The optional front steps: GlovePreprocessor ("prep") and ChannelScreen ("screen")."""
+    steps = []
+    if preprocess not in (False, None):
+        steps.append(("prep", GlovePreprocessor(**({} if preprocess is True else preprocess))))
+    if screen not in (False, None):
+        steps.append(("screen", ChannelScreen(**({} if screen is True else screen))))
+    return steps
 
 
 def lpp_hausdorff(
     *,
     preprocess: bool | dict = False,
+    screen: bool | dict = False,
     n_components: int = 3,
     n_neighbors_graph: int = 5,
     t: float | None = None,
@@ -199,10 +249,14 @@ def lpp_hausdorff(
     graph: str = "within_class",
     supervised: bool = True,
 ) -> Pipeline:
-    """[GlovePreprocessor] -> TrajectoryLPP -> TrajectoryKNNClassifier (the dissertation's)."""
+    """[GlovePreprocessor] -> [ChannelScreen] -> TrajectoryLPP -> TrajectoryKNNClassifier.
+
+    Without ``preprocess`` and ``screen`` this is the dissertation's pipeline. ``screen`` is
+    True or the keyword arguments of :class:`~taskgrasp.recognition.screening.ChannelScreen`.
+    """
     return Pipeline(
         [
-            *_prep_step(preprocess),
+            *_prep_step(preprocess, screen),
             (
                 "lpp",
                 TrajectoryLPP(
@@ -220,32 +274,63 @@ def lpp_hausdorff(
 
 
 def raw_hausdorff(
-    *, preprocess: bool | dict = False, k: int = 5, metric: str = "hausdorff"
+    *,
+    preprocess: bool | dict = False,
+    screen: bool | dict = False,
+    k: int = 5,
+    metric: str = "hausdorff",
 ) -> Pipeline:
-    """[GlovePreprocessor] -> TrajectoryKNNClassifier in the raw sensor space."""
+    """[GlovePreprocessor] -> [ChannelScreen] -> TrajectoryKNNClassifier, raw sensor space."""
     return Pipeline(
-        [*_prep_step(preprocess), ("knn", TrajectoryKNNClassifier(n_neighbors=k, metric=metric))]
+        [
+            *_prep_step(preprocess, screen),
+            ("knn", TrajectoryKNNClassifier(n_neighbors=k, metric=metric)),
+        ]
     )
 
 
-def lda_final_pose_knn(
-    *, preprocess: bool | dict = False, n_components: int = 3, k: int = 5
+def final_pose_knn(
+    *, preprocess: bool | dict = False, screen: bool | dict = False, k: int = 5
 ) -> Pipeline:
-    """[GlovePreprocessor] -> FinalPose -> LDA (3-D) -> kNN (k = 5): the baseline."""
+    """[GlovePreprocessor] -> [ChannelScreen] -> FinalPose -> kNN (Euclidean) on the pose."""
     return Pipeline(
         [
-            *_prep_step(preprocess),
+            *_prep_step(preprocess, screen),
             ("pose", FinalPose()),
-            ("lda", LinearDiscriminantAnalysis(n_components=n_components)),
             ("knn", KNeighborsClassifier(n_neighbors=k)),
         ]
     )
 
 
-def lda_final_pose(*, preprocess: bool | dict = False) -> Pipeline:
-    """[GlovePreprocessor] -> FinalPose -> LDA classifier on the full final pose."""
+def lda_final_pose_knn(
+    *,
+    preprocess: bool | dict = False,
+    screen: bool | dict = False,
+    n_components: int = 3,
+    k: int = 5,
+) -> Pipeline:
+    """[GlovePreprocessor] -> [ChannelScreen] -> FinalPose -> LDA (3-D) -> kNN: the baseline.
+
+    The LDA dimension is capped at ``n_classes - 1`` of a training fold (:class:`CappedLDA`).
+    """
     return Pipeline(
-        [*_prep_step(preprocess), ("pose", FinalPose()), ("lda", LinearDiscriminantAnalysis())]
+        [
+            *_prep_step(preprocess, screen),
+            ("pose", FinalPose()),
+            ("lda", CappedLDA(n_components=n_components)),
+            ("knn", KNeighborsClassifier(n_neighbors=k)),
+        ]
+    )
+
+
+def lda_final_pose(*, preprocess: bool | dict = False, screen: bool | dict = False) -> Pipeline:
+    """[GlovePreprocessor] -> [ChannelScreen] -> FinalPose -> LDA classifier on the pose."""
+    return Pipeline(
+        [
+            *_prep_step(preprocess, screen),
+            ("pose", FinalPose()),
+            ("lda", LinearDiscriminantAnalysis()),
+        ]
     )
 
 
@@ -253,6 +338,7 @@ def lda_final_pose(*, preprocess: bool | dict = False) -> Pipeline:
 METHODS: dict[str, Callable[..., Pipeline]] = {
     "lpp_hausdorff": lpp_hausdorff,
     "raw_hausdorff": raw_hausdorff,
+    "final_pose_knn": final_pose_knn,
     "lda_final_pose_knn": lda_final_pose_knn,
     "lda_final_pose": lda_final_pose,
 }

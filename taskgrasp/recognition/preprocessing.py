@@ -123,6 +123,7 @@ def resample_set(tset: TrajectorySet, rate_hz: float, max_gap_s: float | None = 
         sessions=tset.sessions,
         times=times,
         channels=tset.channels,
+        label_kind=tset.label_kind,
     )
 
 

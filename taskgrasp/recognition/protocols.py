@@ -15,8 +15,16 @@ Protocols (:data:`PROTOCOLS`):
     Leave one subject out.
 ``unknown_sessions``
     Leave one session out (recordings that carry a session).
+``session_transfer``
+    Directional: train on all recordings of session A, test on all of session B, for every
+    ordered pair (A, B) of sessions (2 sessions: 2 folds).
 ``repeated_kfold``
     Repeated stratified k-fold (5 x 2) for quick runs.
+
+Every fold can be listed with the classes missing from its training part and the best
+accuracy it allows (:func:`fold_table`): a test recording of a class the model never saw
+cannot be recognised. :meth:`Protocol.label` names the protocol by the parameters it runs
+with (a 5-fold x 3 run is called so, with its 15 folds).
 
 Scores are overall and per grasp type, with Wilson score intervals (95 %). Each trajectory is
 tested once per repeat; for repeated protocols the interval counts each trajectory once
@@ -41,8 +49,10 @@ __all__ = [
     "PROTOCOLS",
     "CVResult",
     "Protocol",
+    "CellNotEvaluable",
     "check_no_leakage",
     "evaluate",
+    "fold_table",
     "wilson_interval",
 ]
 
@@ -69,9 +79,10 @@ class Protocol:
     Parameters
     ----------
     name : str
-    kind : {"leave_one_group_out", "repeated_stratified_kfold"}
+    kind : {"leave_one_group_out", "directional", "repeated_stratified_kfold"}
+        ``directional``: train on one group, test on another, every ordered pair.
     group_by : {"trajectory", "object", "subject", "session"} or None
-        The group held out by ``leave_one_group_out``.
+        The group held out by ``leave_one_group_out`` (or paired by ``directional``).
     n_splits, n_repeats : int
         For ``repeated_stratified_kfold``.
     description : str
@@ -85,13 +96,25 @@ class Protocol:
     description: str = ""
 
     def __post_init__(self) -> None:
-        if self.kind not in ("leave_one_group_out", "repeated_stratified_kfold"):
+        if self.kind not in KINDS:
             raise ValueError(
-                f"Protocol {self.name!r}: kind must be 'leave_one_group_out' or "
-                f"'repeated_stratified_kfold'; got {self.kind!r}."
+                f"Protocol {self.name!r}: kind must be one of {', '.join(KINDS)}; got "
+                f"{self.kind!r}."
             )
-        if self.kind == "leave_one_group_out" and self.group_by is None:
-            raise ValueError(f"Protocol {self.name!r}: leave_one_group_out needs group_by.")
+        if self.kind in GROUPED and self.group_by is None:
+            raise ValueError(f"Protocol {self.name!r}: {self.kind} needs group_by.")
+
+    def label(self, n_folds: int | None = None) -> str:
+        """What the protocol does, from its parameters (and the number of folds run)."""
+        if self.kind == "leave_one_group_out":
+            text = f"leave one {self.group_by} out"
+        elif self.kind == "directional":
+            text = f"train on one {self.group_by}, test on another (every ordered pair)"
+        elif self.n_repeats == 1:
+            text = f"stratified {self.n_splits}-fold"
+        else:
+            text = f"repeated stratified {self.n_splits}-fold x {self.n_repeats}"
+        return text if n_folds is None else f"{text}, {n_folds} folds"
 
     def splits(
         self, tset: TrajectorySet, rng: np.random.Generator
@@ -101,13 +124,21 @@ class Protocol:
         ``rng`` seeds the shuffling of the k-fold protocols (leave-one-group-out draws nothing).
         """
         index = np.arange(len(tset))
-        if self.kind == "leave_one_group_out":
+        if self.kind in GROUPED:
             groups = tset.groups(self.group_by)
-            if len(np.unique(groups)) < 2:
+            names = np.unique(groups)
+            if len(names) < 2:
                 raise ValueError(
                     f"protocol {self.name!r} holds out one {self.group_by} at a time, but the "
-                    f"data have only {len(np.unique(groups))} {self.group_by}(s)."
+                    f"data have only {len(names)} {self.group_by}(s)."
                 )
+            if self.kind == "directional":
+                return [
+                    (index[groups == a], index[groups == b])
+                    for a in names
+                    for b in names
+                    if a != b
+                ]
             return list(LeaveOneGroupOut().split(index, tset.y, groups))
         seed = int(rng.integers(0, 2**31 - 1))
         splitter = RepeatedStratifiedKFold(
@@ -115,6 +146,10 @@ class Protocol:
         )
         return list(splitter.split(index, tset.y))
 
+
+#: Protocol kinds; the grouped ones need ``group_by``.
+KINDS = ("leave_one_group_out", "directional", "repeated_stratified_kfold")
+GROUPED = ("leave_one_group_out", "directional")
 
 #: The protocols by name.
 PROTOCOLS: dict[str, Protocol] = {
@@ -140,6 +175,12 @@ PROTOCOLS: dict[str, Protocol] = {
     "unknown_sessions": Protocol(
         "unknown_sessions", "leave_one_group_out", "session", description="leave one session out"
     ),
+    "session_transfer": Protocol(
+        "session_transfer",
+        "directional",
+        "session",
+        description="train on one session, test on another (every ordered pair)",
+    ),
     "repeated_kfold": Protocol(
         "repeated_kfold",
         "repeated_stratified_kfold",
@@ -156,12 +197,21 @@ def check_no_leakage(
     """Raise AssertionError if a split shares a trajectory (or the held-out group) with training.
 
     Every split must have disjoint train and test trajectories; for leave-one-group-out the
-    test set must be exactly one group, absent from training.
+    test set must be exactly one group, absent from training; for directional protocols
+    train and test are one group each, different ones.
     """
     for fold, (train, test) in enumerate(splits):
         shared = np.intersect1d(tset.trajectory_ids[train], tset.trajectory_ids[test])
         if shared.size:
             raise AssertionError(f"{protocol.name} fold {fold}: trajectories {shared[:5]} leak.")
+        if protocol.kind == "directional":
+            groups = tset.groups(protocol.group_by)
+            a, b = np.unique(groups[train]), np.unique(groups[test])
+            if a.size != 1 or b.size != 1 or a[0] == b[0]:
+                raise AssertionError(
+                    f"{protocol.name} fold {fold}: trains on {protocol.group_by} {a} and tests "
+                    f"on {b}; expected one each, different."
+                )
         if protocol.kind == "leave_one_group_out":
             groups = tset.groups(protocol.group_by)
             held = np.unique(groups[test])
@@ -170,6 +220,72 @@ def check_no_leakage(
                     f"{protocol.name} fold {fold}: held-out {protocol.group_by} {held} also in "
                     "training (or more than one held out)."
                 )
+
+
+def _group_names(tset: TrajectorySet, protocol: Protocol, index: np.ndarray) -> str:
+    if protocol.group_by in (None, "trajectory"):
+        return f"{len(index)} recordings"
+    names = np.unique(tset.groups(protocol.group_by)[index])
+    return ", ".join(names) if len(names) <= 4 else f"{len(names)} {protocol.group_by}s"
+
+
+def fold_table(
+    tset: TrajectorySet, protocol: Protocol, splits: list[tuple[np.ndarray, np.ndarray]]
+) -> pd.DataFrame:
+    """Every fold: what it trains and tests on, the classes missing from training, the ceiling.
+
+    A test recording whose class is absent from the training part cannot be recognised, so a
+    fold allows at most ``max_accuracy = (n_test - n_test_unseen) / n_test``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``protocol``, ``fold``, ``train`` and ``test`` (groups), ``n_train``,
+        ``n_test``, ``train_classes``, ``missing_classes`` (test classes not in training,
+        ``;``-separated), ``n_test_unseen``, ``max_accuracy``. A last row ``fold = "all"``
+        sums them (the ceiling of the protocol's overall accuracy).
+    """
+    rows = []
+    for i, (train, test) in enumerate(splits):
+        seen = np.unique(tset.y[train])
+        missing = sorted(set(np.unique(tset.y[test])) - set(seen))
+        unseen = int(np.isin(tset.y[test], missing).sum())
+        rows.append(
+            {
+                "protocol": protocol.name,
+                "fold": str(i),
+                "train": _group_names(tset, protocol, train),
+                "test": _group_names(tset, protocol, test),
+                "n_train": len(train),
+                "n_test": len(test),
+                "train_classes": len(seen),
+                "missing_classes": ";".join(missing),
+                "n_test_unseen": unseen,
+                "max_accuracy": (len(test) - unseen) / len(test) if len(test) else float("nan"),
+            }
+        )
+    n_test = sum(r["n_test"] for r in rows)
+    unseen = sum(r["n_test_unseen"] for r in rows)
+    missing = sorted({c for r in rows for c in r["missing_classes"].split(";") if c})
+    rows.append(
+        {
+            "protocol": protocol.name,
+            "fold": "all",
+            "train": "",
+            "test": "",
+            "n_train": sum(r["n_train"] for r in rows),
+            "n_test": n_test,
+            "train_classes": min((r["train_classes"] for r in rows), default=0),
+            "missing_classes": ";".join(missing),
+            "n_test_unseen": unseen,
+            "max_accuracy": (n_test - unseen) / n_test if n_test else float("nan"),
+        }
+    )
+    return pd.DataFrame(rows)
+
+
+class CellNotEvaluable(ValueError):
+    """A method cannot be fitted or applied on a fold of a protocol; the message says why."""
 
 
 @dataclass
@@ -193,6 +309,8 @@ class CVResult:
         Fitted estimators per fold when ``keep_estimators`` was set, else empty.
     seconds : float
         Wall time of the evaluation.
+    notes : list of str
+        What a step changed to fit a fold (e.g. an LDA dimension capped), ``"fold i: ..."``.
     """
 
     protocol: str
@@ -206,6 +324,7 @@ class CVResult:
     dropped: pd.DataFrame
     estimators: list = field(default_factory=list)
     seconds: float = float("nan")
+    notes: list = field(default_factory=list)
 
     @property
     def n_unique(self) -> int:
@@ -241,14 +360,17 @@ class CVResult:
 
 
 def _run_fold(estimator, tset: TrajectorySet, train, test, keep: bool):
+    """Fit a clone on ``train``, predict ``test``; (pred, dropped, est, notes, error)."""
     est = clone(estimator)
-    est.fit(tset.X[train], tset.y[train])
-    pred = est.predict(tset.X[test])
-    dropped = None
+    try:
+        est.fit(tset.X[train], tset.y[train])
+        pred = est.predict(tset.X[test])
+    except ValueError as err:  # e.g. a step that cannot fit this training part
+        return None, None, None, [], f"{type(err).__name__}: {err}"
     steps = getattr(est, "named_steps", {})
-    if "prep" in steps:
-        dropped = steps["prep"].dropped()
-    return pred, dropped, (est if keep else None)
+    dropped = [steps[s].dropped() for s in ("prep", "screen") if s in steps]
+    notes = sorted({step.note_ for step in steps.values() if getattr(step, "note_", "")})
+    return pred, pd.concat(dropped) if dropped else None, (est if keep else None), notes, ""
 
 
 def evaluate(
@@ -265,6 +387,12 @@ def evaluate(
 
     Every fold fits a fresh clone on the training trajectories only (so preprocessing and LPP
     see training folds only) and predicts the held-out ones.
+
+    Raises
+    ------
+    CellNotEvaluable
+        When the method cannot be fitted on a fold: names the protocol, method, fold, what
+        the fold trains on and the error (the caller records it and goes on).
 
     Parameters
     ----------
@@ -289,8 +417,17 @@ def evaluate(
     outputs = Parallel(n_jobs=n_jobs)(
         delayed(_run_fold)(estimator, tset, train, test, keep_estimators) for train, test in splits
     )
-    preds, tests, folds, dropped = [], [], [], []
-    for i, ((_, test), (pred, drop, _est)) in enumerate(zip(splits, outputs, strict=True)):
+    preds, tests, folds, dropped, notes = [], [], [], [], []
+    for i, ((train, test), (pred, drop, _est, fold_notes, error)) in enumerate(
+        zip(splits, outputs, strict=True)
+    ):
+        if error:
+            raise CellNotEvaluable(
+                f"not evaluable: {method or 'method'} under {protocol.name}, fold {i} (trains on "
+                f"{_group_names(tset, protocol, train)}, {len(np.unique(tset.y[train]))} "
+                f"classes): {error}"
+            )
+        notes += [f"fold {i}: {n}" for n in fold_notes]
         preds.append(np.asarray(pred))
         tests.append(test)
         folds.append(np.full(len(test), i))
@@ -313,4 +450,5 @@ def evaluate(
         ),
         estimators=[o[2] for o in outputs] if keep_estimators else [],
         seconds=time.perf_counter() - start,
+        notes=notes,
     )

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyarrow as pa
 
-from taskgrasp.data.schemas import GLOVE_SENSORS
+from taskgrasp.data.glove_layout import GloveLayout
 
 __all__ = [
     "TrajectorySet",
@@ -106,6 +106,8 @@ class TrajectorySet:
         Item ``i``: time stamps of recording ``i`` in s, shape (n_i,).
     channels : tuple of str
         Channel names, length d.
+    label_kind : {"grasp_type", "object"}
+        What ``y`` names.
     """
 
     X: np.ndarray
@@ -116,6 +118,7 @@ class TrajectorySet:
     sessions: np.ndarray | None = None
     times: np.ndarray | None = None
     channels: tuple[str, ...] = ()
+    label_kind: str = "grasp_type"
 
     def __post_init__(self) -> None:
         n = len(self.X)
@@ -173,41 +176,50 @@ class TrajectorySet:
             sessions=pick(self.sessions),
             times=pick(self.times),
             channels=self.channels,
+            label_kind=self.label_kind,
         )
 
 
 def trajectories_from_table(
     table: pa.Table,
-    label_column: str = "grasp_type",
+    label_column: str | None = None,
     session_column: str = "session",
     channels: Sequence[str] | None = None,
 ) -> TrajectorySet:
-    """Split a glove table (schema GLOVE_TRAJECTORIES or a superset) into trajectories.
+    """Split a glove table (any glove dataset's schema) into trajectories.
 
-    Rows are grouped by ``trajectory_id`` (sorted) and ordered by ``frame``.
+    Rows are grouped by ``trajectory_id`` (sorted) and ordered by ``frame``. The channel
+    names and the label column come from the table's layout
+    (:meth:`~taskgrasp.data.glove_layout.GloveLayout.from_schema`): a dataset labelled by
+    object has its class in ``object``, one labelled by grasp type in ``grasp_type``.
 
     Parameters
     ----------
     table : pyarrow.Table
         Columns ``trajectory_id``, ``subject``, ``object``, ``frame``, ``time_s``, ``sensors``
-        (fixed-size list of any length d) and ``label_column``; optionally ``session_column``.
-    label_column : str
-        Column holding the class label (``grasp_type``, or ``object`` for object labels).
+        (fixed-size list of any length d) and the label column; optionally ``session_column``.
+    label_column : str, optional
+        Column holding the class label; default: the layout's label kind (``grasp_type`` or
+        ``object``).
     session_column : str
         Column of recording sessions, used when present.
     channels : sequence of str, optional
-        Names of the d sensor channels (default: GLOVE_SENSORS when d = 14, else ``ch0..``).
+        Names of the d sensor channels; default: the layout's sensor names.
 
     Returns
     -------
     TrajectorySet
     """
+    layout = GloveLayout.from_schema(table.schema)
+    if label_column is None:
+        label_column = layout.label_kind
     required = ("trajectory_id", "subject", "object", "frame", "time_s", "sensors", label_column)
     missing = [c for c in required if c not in table.column_names]
     if missing:
         raise ValueError(
             f"trajectories_from_table needs columns {list(required)}; the table lacks {missing} "
-            f"(it has {table.column_names}). Load a glove_trajectories dataset."
+            f"(it has {table.column_names}). Load a glove_trajectories or glove_recordings "
+            "dataset."
         )
     ordered = table.sort_by([("trajectory_id", "ascending"), ("frame", "ascending")])
     sensor_type = ordered.schema.field("sensors").type
@@ -232,9 +244,9 @@ def trajectories_from_table(
     for i, (a, b) in enumerate(zip(starts, stops, strict=True)):
         T[i] = times[a:b].astype(np.float64)
     if channels is None:
-        channels = (
-            GLOVE_SENSORS if width == len(GLOVE_SENSORS) else [f"ch{i}" for i in range(width)]
-        )
+        channels = layout.sensors if layout.n_sensors == width else [f"ch{i}" for i in range(width)]
+    if len(channels) != width:
+        raise ValueError(f"channels names {len(channels)} channels; the table has {width}.")
     return TrajectorySet(
         X=X,
         y=per_traj(label_column),
@@ -244,4 +256,5 @@ def trajectories_from_table(
         sessions=per_traj(session_column) if session_column in table.column_names else None,
         times=T,
         channels=tuple(channels),
+        label_kind="object" if label_column == "object" else "grasp_type",
     )
