@@ -134,10 +134,7 @@ class Protocol:
                 )
             if self.kind == "directional":
                 return [
-                    (index[groups == a], index[groups == b])
-                    for a in names
-                    for b in names
-                    if a != b
+                    (index[groups == a], index[groups == b]) for a in names for b in names if a != b
                 ]
             return list(LeaveOneGroupOut().split(index, tset.y, groups))
         seed = int(rng.integers(0, 2**31 - 1))

@@ -63,17 +63,30 @@ class NestedCVResult:
 
 
 def _inner_splits(tset: TrajectorySet, group_by: str | None, n_splits: int, seed: int):
+    """Inner folds: grouped like the outer protocol; stratified when one group is left.
+
+    A directional outer fold trains on one session, so its inner folds cannot hold a session
+    out: they are stratified over its recordings (at most as many folds as the smallest
+    class has recordings, at least 2).
+    """
     index = np.arange(len(tset))
-    if group_by in (None, "trajectory"):
-        return list(StratifiedKFold(n_splits, shuffle=True, random_state=seed).split(index, tset.y))
-    groups = tset.groups(group_by)
+    groups = None if group_by in (None, "trajectory") else tset.groups(group_by)
+    if groups is None or len(np.unique(groups)) < 2:
+        smallest = int(np.unique(tset.y, return_counts=True)[1].min())
+        n = max(2, min(n_splits, smallest))
+        return list(StratifiedKFold(n, shuffle=True, random_state=seed).split(index, tset.y))
     n = min(n_splits, len(np.unique(groups)))
     return list(GroupKFold(n_splits=n).split(index, tset.y, groups))
 
 
 def _score(estimator, tset: TrajectorySet, train, test) -> tuple[int, int]:
-    est = clone(estimator).fit(tset.X[train], tset.y[train])
-    return int(np.sum(est.predict(tset.X[test]) == tset.y[test])), len(test)
+    """Correct predictions and tests of ``estimator`` fitted on ``train``; (0, n) when it
+    cannot be fitted there (a candidate that cannot fit a fold scores nothing on it)."""
+    try:
+        est = clone(estimator).fit(tset.X[train], tset.y[train])
+        return int(np.sum(est.predict(tset.X[test]) == tset.y[test])), len(test)
+    except ValueError:
+        return 0, len(test)
 
 
 def _outer_fold(tset, candidates, train, test, group_by, inner_splits, inner_seed):
