@@ -1,4 +1,4 @@
-"""Report sections of grasp-type recognition (issue 7): Table 2, Figs. 43 and 33, Table 3."""
+"""Report sections of recognition (issues 7, 16): Table 2 per dataset, Figs. 43 and 33, Table 3."""
 
 from __future__ import annotations
 
@@ -7,33 +7,46 @@ from reports.sections import Section
 SECTIONS: tuple[Section, ...] = (
     Section(
         experiment="recognition_cv",
-        title="Grasp-type recognition from glove trajectories (Table 2, Fig. 43, Fig. 33)",
+        title="Recognition from glove trajectories (Table 2, Fig. 43, Fig. 33)",
         text=(
-            "Cross-validated recognition of the 12 grasp types (dissertation 6.4.1). Ours: "
-            "supervised LPP of all training frames to 3-D + Hausdorff 5-NN (the dissertation's "
-            "configuration), Hausdorff 5-NN in the raw sensor space, and the final-pose "
-            "baselines (LDA to 3-D + 5-NN, as in the dissertation; LDA's own classifier). "
-            "Cells are recognition rates with Wilson 95% intervals; the dissertation's published "
-            "rates (recorded with a real 5DT glove, 4 subjects) stand beside them. Our rows are "
-            "computed on the data named in the 'data' column (SYNTHETIC: taskgrasp's hand-motion "
-            "model, not the dissertation's recording), so they test the pipeline, not the "
-            "dissertation's claim. 'trajectory - baseline' is ours (LPP + Hausdorff) minus "
-            "ours (LDA 3-D + kNN): a negative value means the dissertation's finding that "
-            "trajectories beat final poses is not reproduced for that protocol on these data. "
-            "Known objects: stratified 10-fold over trajectories by default (the dissertation's "
-            "leave-one-trajectory-out is the protocol option known_objects). Every preprocessing "
-            "fit sees training folds only; the dropped-channels table is the record of what it "
-            "removed and why."
+            "Cross-validated recognition of the classes of the glove dataset named in the "
+            "tables (dissertation 6.4.1). What was run on what is in the first table: the "
+            "dataset and its source (synthetic, recorded or imported, from its provenance), "
+            "the label kind (grasp type or object), the class count, the channel names (the "
+            "dataset's own) and the sessions. Methods: supervised LPP of all training frames "
+            "to 3-D + Hausdorff 5-NN (the dissertation's configuration), Hausdorff 5-NN in the "
+            "sensor space, the same behind channel screening + min-max scaling, and the "
+            "final-pose baselines (LDA to 3-D + 5-NN as in the dissertation; LDA's own "
+            "classifier). Cells are recognition rates with Wilson 95% intervals; the protocol "
+            "column names the protocol with the parameters and the number of folds it ran. "
+            "'max accuracy' is the best rate the folds allow when a test part holds classes "
+            "its training part lacks (the fold table lists them). The dissertation's published "
+            "rates (a real 5DT glove, 4 subjects, 12 grasp types) stand only beside protocols "
+            "run as theirs on grasp-type labels; '-' elsewhere (e.g. session protocols, object "
+            "labels). 'trajectory - baseline' is ours (LPP + Hausdorff) minus ours (LDA 3-D + "
+            "kNN). A cell a method could not fit reads 'not evaluable', with the reason in the "
+            "notes; an LDA dimension capped at classes - 1 is noted per fold. Screening and "
+            "scaling are fitted on training folds only; the screening table is the whole "
+            "dataset's, for the record. The history table holds the newest finished run per "
+            "(dataset, protocol set), so a run on other data or protocols does not hide it. "
+            "Model selection (when run): nested CV over the candidates, the selected pipeline's "
+            "outer-fold score beside the dissertation's configuration."
         ),
         tables=(
+            ("tables/recognition_data.csv", "Data of the newest run: dataset, labels, channels"),
             ("tables/recognition_table.csv", "Table 2 layout: ours beside the dissertation's"),
+            ("tables/recognition_history.csv", "Table 2 per (dataset, protocol set), all runs"),
             ("tables/recognition_scores.csv", "All protocol x method scores"),
+            ("tables/recognition_folds.csv", "Folds: classes missing from training, ceiling"),
+            ("tables/recognition_notes.csv", "Notes: cells not evaluable, capped dimensions"),
+            ("tables/selection_summary.csv", "Model selection: selected vs dissertation config"),
             ("tables/selection_candidates.csv", "Model selection (nested CV) candidates"),
-            ("tables/dropped_channels.csv", "Channels dropped by preprocessing, and why"),
+            ("tables/channel_screening.csv", "Channel screening of the dataset, per channel"),
+            ("tables/dropped_channels.csv", "Channels dropped in the training folds, and why"),
             ("tables/type_mapping.csv", "Table 3: human grasp type -> Barrett / Shadow type"),
         ),
         figures=(
-            ("figures/per_type_rates.png", "Fig. 43 analogue: recognition rate per grasp type"),
+            ("figures/per_type_rates.png", "Fig. 43 analogue: recognition rate per class"),
             ("figures/lpp_embedding_3d.png", "Fig. 33 analogue: trajectories in 3-D LPP space"),
             ("figures/confusion_matrices.png", "Confusion matrices (row-normalised)"),
         ),

@@ -11,10 +11,13 @@ import io
 import mlflow
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.compute as pc
 import pytest
 
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
+from tests.recognition.recorded_tables import SENSORS, recorded_like_table
 
 pytestmark = pytest.mark.slow
 NAME = "glove_trajectories"
@@ -66,8 +69,74 @@ def test_recognition_cv_single_run_logs_table2_and_figures(run, tmp_path):
 
     md_path, _ = build_report(tmp_path / "report", run.uri)
     markdown = md_path.read_text()
-    assert "## Grasp-type recognition from glove trajectories" in markdown
+    assert "## Recognition from glove trajectories" in markdown
     assert "SYNTHETIC" in markdown
+    data = _table(child.info.run_id, "recognition_data").set_index("field")["value"]
+    assert data["label kind"] == "grasp_type" and data["channels"].startswith("14: thumb_")
+
+
+def test_recognition_cv_on_an_imported_23_channel_dataset_keeps_every_cell(experiment, tmp_path):
+    table = recorded_like_table(np.random.default_rng(0), n_per_class=4, frames=20)
+    # session s1 holds 3 of the 6 objects only: trained on s1, 3 classes are never seen
+    dropped = pc.and_(pc.equal(table["session"], "s1"),
+                      pc.is_in(table["object"], pa.array(["ball", "bottle", "key"])))  # fmt: skip
+    table = table.filter(pc.invert(dropped))
+    provenance = Provenance("test", "imported")
+    experiment.store.write("my_glove", "1.0.0", table, kind="glove_recordings",
+                           schema=table.schema, provenance=provenance)  # fmt: skip
+    common = ("dataset.name=my_glove", "dataset.version=1.0.0", "recognition.n_jobs=1",
+              "recognition.methods=[raw_hausdorff,screen_raw_hausdorff,lda_final_pose_knn]",
+              "recognition.figure_protocol=session_transfer")  # fmt: skip
+    experiment("recognition_cv", *common,
+               "recognition.protocols=[unknown_sessions,session_transfer,unknown_users]",
+               "selection.enabled=true", "selection.outer=[session_transfer]",
+               "selection.candidates=[{name: dissertation, method: lpp_hausdorff, params: "
+               "{frame_stride: 2}}, {name: screen_raw, method: raw_hausdorff, params: "
+               "{screen: true}}]")  # fmt: skip
+    experiment("recognition_cv", *common, "recognition.protocols=[known_objects_kfold]",
+               "protocols.known_objects_kfold.n_splits=4")  # fmt: skip
+    runs = mlflow.search_runs(experiment_names=["recognition_cv"], output_format="list",
+                              order_by=["attributes.start_time ASC"])  # fmt: skip
+    first, second = (r.info.run_id for r in runs)
+    data = _table(first, "recognition_data").set_index("field")["value"]
+    assert data["label kind"] == "object" and data["source"] == "imported"
+    assert data["channels"] == f"23: {', '.join(SENSORS)}"
+    assert data["classes"].startswith("6: ")
+    folds = _table(first, "recognition_folds").set_index(["protocol", "fold"])
+    # trained on s1 (3 objects, 12 recordings), tested on s2 (24 recordings, 12 unseen)
+    s1_to_s2 = folds.loc[("session_transfer", "0")]
+    assert (s1_to_s2["train"], s1_to_s2["test"]) == ("s1", "s2")
+    assert s1_to_s2["missing_classes"] == "ball;bottle;key"
+    assert s1_to_s2["max_accuracy"] == pytest.approx(0.5)
+    assert folds.loc[("session_transfer", "all"), "max_accuracy"] == pytest.approx(24 / 36)
+    t2 = _table(first, "recognition_table").set_index("protocol")
+    assert list(t2.index) == [
+        "leave one session out, 2 folds",
+        "train on one session, test on another (every ordered pair), 2 folds",
+    ]
+    assert set(t2["dissertation: our approach (trajectories)"]) == {"-"}  # objects: no 61 %
+    assert set(t2["classes"]) == {"6 (object)"}
+    notes = _table(first, "recognition_notes")
+    assert any("unknown_users" == p and "only 1 subject" in n
+               for p, n in zip(notes["protocol"], notes["note"], strict=True))  # fmt: skip
+    capped = notes[notes["method"] == "lda_final_pose_knn"]["note"].tolist()
+    assert "fold 1: LDA dimension capped at 2 (asked 3): the training part has 3 classes" in (
+        " ".join(capped)
+    )
+    screening = _table(first, "channel_screening").set_index("channel")
+    assert screening.loc["palm_arch", "flag"] == "session_confounded"
+    summary = _table(first, "selection_summary")
+    assert "dissertation config (LPP(3) + Hausdorff 5-NN)" in summary
+    # the second run (another protocol set) keeps the first one's table in the history
+    history = _table(second, "recognition_history")
+    assert history["run"].tolist()[:1] == [second[:12]] and first[:12] in set(history["run"])
+    assert len(history) == 3
+    assert history["protocol"].tolist()[0] == "stratified 4-fold, 4 folds"
+    from reports.build import build_report
+
+    md_path, _ = build_report(tmp_path / "report", experiment.uri)
+    markdown = md_path.read_text()
+    assert "imported third-party data" in markdown and "palm_arch" in markdown
 
 
 def test_recognition_cv_sweep_gives_one_child_per_method(run):
