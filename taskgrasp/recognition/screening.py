@@ -47,7 +47,7 @@ from taskgrasp.recognition.trajectories import (
     trajectories_from_table,
 )
 
-__all__ = ["FLAGS", "SCREEN_COLUMNS", "ChannelScreen", "screen_channels"]
+__all__ = ["FLAGS", "SCREEN_COLUMNS", "ChannelScreen", "screen_channels", "screening_lines"]
 
 #: Screening flags, in the order they are checked.
 FLAGS = ("constant", "session_confounded", "stuck", "two_level")
@@ -244,6 +244,18 @@ def screen_channels(
             }
         rows.append(row)
     return pd.DataFrame(rows, columns=list(SCREEN_COLUMNS))
+
+
+def screening_lines(report: pd.DataFrame) -> list[str]:
+    """One printable line per flagged channel of a :func:`screen_channels` table.
+
+    E.g. ``"palm_arch: session_confounded: constant in session s1 (84 recordings at 1), ..."``;
+    ``["no channel flagged (23 channels)"]`` when none is.
+    """
+    flagged = report[report["flag"] != ""]
+    if flagged.empty:
+        return [f"no channel flagged ({len(report)} channels)"]
+    return [f"{r.channel}: {r.flag}: {r.reason}" for r in flagged.itertuples()]
 
 
 class ChannelScreen(TransformerMixin, BaseEstimator):

@@ -22,7 +22,7 @@ from taskgrasp.recognition.protocols import (
     evaluate,
     fold_table,
 )
-from taskgrasp.recognition.screening import ChannelScreen, screen_channels
+from taskgrasp.recognition.screening import ChannelScreen, screen_channels, screening_lines
 from taskgrasp.recognition.selection import Candidate, nested_cv
 from taskgrasp.recognition.trajectories import TrajectorySet, trajectories_from_table
 from tests.recognition.recorded_tables import (
@@ -111,6 +111,10 @@ def test_screen_channels_flags_each_constructed_channel_with_its_reason(table, t
     )
     assert report.loc[PINNED, "group"] == "" and report.loc[STUCK, "group"] == "abduction"
     assert report.loc[CONSTANT, "pinned_recordings"] == 72
+    lines = screening_lines(screen_channels(table))
+    assert lines[0].startswith("palm_arch: session_confounded: constant in session s1")
+    assert len(lines) == 4
+    assert screening_lines(screen_channels(table).iloc[:3]) == ["no channel flagged (3 channels)"]
 
 
 def test_screen_without_sessions_finds_the_pinned_channel_by_its_recordings(tset):
