@@ -70,10 +70,10 @@ def collect(section: Section, workdir: Path) -> RenderedSection:
     run = newest_run(section.experiment)
     tables, figures, metrics = [], [], []
     if run is not None:
-        for artifact, caption in section.tables:
+        for artifact, caption, *split in section.tables:
             path = _download(run["run_id"], artifact, workdir)
             if path is not None:
-                tables.append((caption, pd.read_csv(path)))
+                tables += split_table(caption, pd.read_csv(path), *split)
         for artifact, caption in section.figures:
             path = _download(run["run_id"], artifact, workdir)
             if path is not None:
@@ -82,6 +82,20 @@ def collect(section: Section, workdir: Path) -> RenderedSection:
             (label, run["metrics"][key]) for key, label in section.metrics if key in run["metrics"]
         ]
     return RenderedSection(section, run, tables, figures, metrics)
+
+
+def split_table(
+    caption: str, frame: pd.DataFrame, by: tuple[str, ...] = ()
+) -> list[tuple[str, pd.DataFrame]]:
+    """``frame`` as one ``(caption, table)``, or one per value of the columns ``by`` (in order
+    of appearance; the caption names the value, the table drops those columns)."""
+    if not by or not set(by) <= set(frame.columns) or frame.empty:
+        return [(caption, frame)]
+    out = []
+    for values, part in frame.groupby(list(by), sort=False):
+        named = ", ".join(f"{c} {v}" for c, v in zip(by, values, strict=True))
+        out.append((f"{caption} ({named})", part.drop(columns=list(by)).reset_index(drop=True)))
+    return out
 
 
 def _download(run_id: str, artifact: str, workdir: Path) -> Path | None:

@@ -31,6 +31,7 @@ from taskgrasp.recognition.glove_import import (
     GloveCsvOptions,
     import_glove_csv,
 )
+from taskgrasp.recognition.screening import screen_channels, screening_lines
 from taskgrasp.sim import vhacd as _vhacd  # noqa: F401  (registers decompose="vhacd")
 from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
 
@@ -316,7 +317,7 @@ def _print_gaps(result, folder: Path, max_lines: int = 10) -> None:
     )
 
 
-def _glove_card(args, folder: Path, result) -> str:
+def _glove_card(args, folder: Path, result, screening: list[str]) -> str:
     """The default dataset card of an imported glove dataset."""
     layout = result.layout
     synthetic = args.source == "synthetic"
@@ -345,6 +346,9 @@ def _glove_card(args, folder: Path, result) -> str:
         "The layout (sensor names, groups, IMUs, label kind) is in the schema metadata of every "
         "Parquet file.",
     ]
+    lines += ["", "Channel screening of the whole set (recognition screens training folds only):"]
+    lines += [f"- {line}" for line in screening]
+    lines += [""]
     lines += [f"- gaps: {line}" for line in _gap_lines(result, folder)]
     lines += [f"- skipped {path}: {reason}" for path, reason in result.skipped]
     return "\n".join(lines) + "\n"
@@ -368,6 +372,9 @@ def cmd_import_glove(args) -> int:
     for path, reason in result.skipped:
         print(f"skipped {path}: {reason}", file=sys.stderr)
     _print_gaps(result, folder)
+    screening = screening_lines(screen_channels(result.table))
+    for line in screening:
+        print(f"screening: {line}")
     provenance = Provenance(
         generator="import-glove",
         source=args.source,
@@ -381,7 +388,7 @@ def cmd_import_glove(args) -> int:
     card = (
         Path(args.card).read_text(encoding="utf-8")
         if args.card
-        else _glove_card(args, folder, result)
+        else _glove_card(args, folder, result, screening)
     )
     manifest = store.write(
         args.name,

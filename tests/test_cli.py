@@ -203,6 +203,15 @@ def test_recorded_fixture_imports_every_file_line_and_session(recorded):
     assert sorted({s for s in fixture.sessions.values()}) == ["20240312", "20240319"]
 
 
+def test_import_prints_and_records_the_channel_screening(recorded):
+    _, store, outputs = recorded
+    lines = [x for x in outputs[0].splitlines() if x.startswith("screening: ")]
+    flags = {x.split(": ")[1]: x.split(": ")[2] for x in lines}
+    assert flags == {SWITCH: "two_level", PINNED: "session_confounded", STUCK: "stuck"}
+    card = (Path(store.root) / "fx" / "v1.0.0" / "meta" / "README.md").read_text()
+    assert all(x.removeprefix("screening: ") in card for x in lines)
+
+
 def test_show_prints_the_gloves_own_channels(recorded, capsys):
     _, store, _ = recorded
     assert cli.main(["--root", store.root, "datasets", "show", "fx@1.0.0"]) == 0

@@ -100,3 +100,20 @@ def test_failed_sweep_job_marks_the_parent_failed(experiment, digest):
     runs = mlflow.search_runs(experiment_names=["glove_summary"], output_format="list")
     statuses = {r.data.tags.get("taskgrasp.sweep"): r.info.status for r in runs}
     assert statuses == {"parent": "FAILED", "child": "FAILED"}
+
+
+def test_report_splits_a_table_by_columns_in_order_of_appearance():
+    import pandas as pd
+
+    from reports.build import split_table
+
+    frame = pd.DataFrame({"dataset": ["b", "a", "b"], "protocols": ["p", "p", "q"],
+                          "rate": [0.5, 0.7, 0.9]})  # fmt: skip
+    parts = split_table("Table 2", frame, ("dataset", "protocols"))
+    assert [c for c, _ in parts] == ["Table 2 (dataset b, protocols p)",
+                                     "Table 2 (dataset a, protocols p)",
+                                     "Table 2 (dataset b, protocols q)"]  # fmt: skip
+    assert [list(t.rate) for _, t in parts] == [[0.5], [0.7], [0.9]]
+    assert list(parts[0][1].columns) == ["rate"]
+    assert split_table("T", frame) == [("T", frame)]
+    assert split_table("T", frame, ("missing",))[0][1] is frame

@@ -25,8 +25,9 @@ class Section:
         Section heading.
     text : str
         What the section shows and how to read it.
-    tables : tuple of (artifact path, caption)
-        CSV artifacts, e.g. ``("tables/glove_summary.csv", "...")``.
+    tables : tuple of (artifact path, caption) or (artifact path, caption, columns)
+        CSV artifacts, e.g. ``("tables/glove_summary.csv", "...")``; with ``columns`` (a
+        tuple of column names) one table per value of those columns.
     figures : tuple of (artifact path, caption)
         PNG artifacts.
     metrics : tuple of (metric key, label)
@@ -36,7 +37,7 @@ class Section:
     experiment: str
     title: str
     text: str
-    tables: tuple[tuple[str, str], ...] = ()
+    tables: tuple[tuple, ...] = ()
     figures: tuple[tuple[str, str], ...] = ()
     metrics: tuple[tuple[str, str], ...] = ()
 

@@ -35,7 +35,11 @@ SECTIONS: tuple[Section, ...] = (
         tables=(
             ("tables/recognition_data.csv", "Data of the newest run: dataset, labels, channels"),
             ("tables/recognition_table.csv", "Table 2 layout: ours beside the dissertation's"),
-            ("tables/recognition_history.csv", "Table 2 per (dataset, protocol set), all runs"),
+            (
+                "tables/recognition_history.csv",
+                "Table 2, newest finished run of",
+                ("dataset", "protocol_set"),
+            ),  # fmt: skip
             ("tables/recognition_scores.csv", "All protocol x method scores"),
             ("tables/recognition_folds.csv", "Folds: classes missing from training, ceiling"),
             ("tables/recognition_notes.csv", "Notes: cells not evaluable, capped dimensions"),
