@@ -39,3 +39,13 @@ class DatasetIntegrityError(DatasetError):
 
 class RecipeError(DatasetError):
     """A dataset recipe (``conf/dataset/<name>.yaml``) is missing, does not parse or is invalid."""
+
+
+class DatasetStoreError(DatasetError, OSError):
+    """The store itself cannot be used: an I/O error (read-only, disk full, not a folder, an
+    unreachable URI store); the message names the path and the fix."""
+
+
+class UnverifiedManifestWarning(UserWarning):
+    """A version written before ``manifest_sha256`` existed: its provenance and counts are not
+    covered by a checksum."""

@@ -5,12 +5,13 @@ from __future__ import annotations
 import base64
 import hashlib
 import json
+import warnings
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import pyarrow as pa
 
-from .errors import DatasetFormatError
+from .errors import DatasetFormatError, DatasetIntegrityError, UnverifiedManifestWarning
 from .refs import Version
 
 #: Layout/format version of ``info.json`` written by this taskgrasp. Bump on incompatible change.
@@ -100,6 +101,57 @@ def content_digest(schema: pa.Schema, data_files: list[FileEntry]) -> str:
     return hashlib.sha256(canonical.encode("utf-8")).hexdigest()
 
 
+def manifest_checksum(body: dict[str, Any]) -> str:
+    """sha256 over the canonical JSON of every entry of ``info.json`` but ``manifest_sha256``.
+
+    It covers what the content digest leaves out (provenance, counts, meta files, the digest
+    itself), so a hand edit of any of them is caught on every read, while the content digest
+    stays the same for the same recipe built twice.
+    """
+    rest = {k: v for k, v in body.items() if k != "manifest_sha256"}
+    canonical = json.dumps(rest, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+    return hashlib.sha256(canonical.encode("utf-8")).hexdigest()
+
+
+def _check_object(body: Any, where: str) -> None:
+    if not isinstance(body, dict):
+        kind = {list: "array", str: "string", int: "number", float: "number"}.get(type(body))
+        raise DatasetFormatError(
+            f"{where} holds a JSON {kind or type(body).__name__}, not an object; the version "
+            "is damaged: restore info.json from a copy or rebuild the version"
+        )
+
+
+def _check_body(body: dict[str, Any], where: str) -> None:
+    """Raise naming ``where`` unless the checksum and the row counts of ``body`` agree."""
+    recorded = body.get("manifest_sha256")
+    if recorded is None:
+        warnings.warn(
+            f"{where} has no manifest_sha256 (written before it existed): its provenance and "
+            "counts are not checked; rebuild it as a new version to add one",
+            UnverifiedManifestWarning,
+            stacklevel=3,
+        )
+    elif recorded != manifest_checksum(body):
+        raise DatasetIntegrityError(
+            f"{where} fails its manifest_sha256 check: info.json was edited (provenance, "
+            "counts, checksums or file list); restore it from a copy or rebuild the version",
+            where,
+        )
+    files = body.get("data_files")
+    if not isinstance(files, list) or not all(isinstance(f, dict) for f in files):
+        return  # garbled: reported by the parser
+    rows = [f.get("rows") for f in files]
+    if all(isinstance(r, int) for r in rows):
+        total = sum(rows)
+        if body.get("num_rows") != total:
+            raise DatasetIntegrityError(
+                f"{where}: num_rows is {body.get('num_rows')!r} but its data files hold {total} "
+                "rows: info.json was edited; restore it from a copy or rebuild the version",
+                where,
+            )
+
+
 @dataclass(frozen=True)
 class Manifest:
     """Parsed ``meta/info.json`` of one dataset version."""
@@ -144,6 +196,7 @@ class Manifest:
             "meta_files": [asdict(f) for f in self.meta_files],
             "provenance": asdict(self.provenance),
         }
+        body["manifest_sha256"] = manifest_checksum(body)
         return json.dumps(body, indent=2, sort_keys=False) + "\n"
 
     @classmethod
@@ -156,6 +209,7 @@ class Manifest:
                 f"{where} is not valid JSON ({err}); the version is damaged: rebuild it "
                 "under a new version number or restore it from a copy"
             ) from None
+        _check_object(body, where)
         found = body.get("format_version")
         if found != FORMAT_VERSION:
             raise DatasetFormatError(
@@ -163,6 +217,7 @@ class Manifest:
                 f"{FORMAT_VERSION}. Rebuild the dataset with this taskgrasp, or install the "
                 "taskgrasp release that wrote it"
             )
+        _check_body(body, where)
         try:
             return cls(
                 name=body["name"],

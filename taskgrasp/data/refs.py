@@ -5,8 +5,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-_NAME = re.compile(r"^[a-z][a-z0-9_]{0,63}$")
-_VERSION = re.compile(r"^v?(\d+)\.(\d+)\.(\d+)$")
+#: Matched with ``fullmatch`` (``$`` alone would accept a trailing newline).
+_NAME = re.compile(r"[a-z][a-z0-9_]{0,63}")
+_VERSION = re.compile(r"v?(\d+)\.(\d+)\.(\d+)")
 
 
 @dataclass(frozen=True, order=True)
@@ -20,7 +21,7 @@ class Version:
     @classmethod
     def parse(cls, text: str) -> Version:
         """Parse ``"1.2.3"`` (a leading ``v`` is accepted, as in the folder names)."""
-        match = _VERSION.match(str(text).strip())
+        match = _VERSION.fullmatch(str(text))
         if match is None:
             raise ValueError(
                 f"dataset version {text!r} is not MAJOR.MINOR.PATCH; write it like 1.0.0"
@@ -38,7 +39,7 @@ class Version:
 
 def check_name(name: str) -> str:
     """Return ``name`` if it is a valid dataset name, else raise a ValueError saying why."""
-    if not _NAME.match(name):
+    if not isinstance(name, str) or not _NAME.fullmatch(name):
         raise ValueError(
             f"dataset name {name!r} is not valid: use lower-case letters, digits and "
             "underscores, starting with a letter (e.g. glove_trajectories)"

@@ -17,12 +17,18 @@ the row counts and the Arrow schema (types and fixed vector lengths).
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
+import errno
 import hashlib
 import os
+import re
+import signal
+import socket
+import threading
 import uuid
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pyarrow as pa
@@ -30,11 +36,13 @@ import pyarrow.fs as pafs
 import pyarrow.parquet as pq
 
 from .errors import (
+    DatasetError,
     DatasetExistsError,
     DatasetFormatError,
     DatasetIntegrityError,
     DatasetNotFoundError,
     DatasetSchemaError,
+    DatasetStoreError,
 )
 from .manifest import FileEntry, Manifest, Provenance, content_digest
 from .refs import DatasetRef, Version, check_name
@@ -88,8 +96,174 @@ def check_table_schema(table: pa.Table, expected: pa.Schema, what: str) -> None:
         )
 
 
+def _is_name(text: str) -> bool:
+    try:
+        check_name(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _is_version(text: str) -> bool:
+    try:
+        Version.parse(text)
+    except ValueError:
+        return False
+    return text.startswith("v")
+
+
 def _utc_now() -> str:
     return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+
+
+#: Timeouts of URI stores, so an unreachable endpoint fails in seconds instead of hanging.
+URI_CONNECT_TIMEOUT_S, URI_REQUEST_TIMEOUT_S, URI_RETRY_LIMIT_S = 3.0, 10.0, 5.0
+
+_FIXES = {
+    errno.ENOSPC: "the disk is full: free space or point --root / TASKGRASP_DATASETS elsewhere",
+    errno.EDQUOT: "the disk quota is exceeded: free space or point --root elsewhere",
+    errno.EROFS: "the store is read-only: point --root / TASKGRASP_DATASETS to a writable folder",
+    errno.EACCES: "no permission: point --root / TASKGRASP_DATASETS to a folder you may write",
+    errno.EPERM: "no permission: point --root / TASKGRASP_DATASETS to a folder you may write",
+    errno.ENOTDIR: "a path of the store is a file, not a folder: give --root a folder",
+    errno.EEXIST: "a file is in the way: give --root a folder",
+}
+
+
+def _io_error(err: OSError, path: str, action: str) -> DatasetStoreError:
+    """One line naming the path, the cause and the fix of an I/O failure."""
+    fix = _FIXES.get(err.errno, "check the path, its permissions and free space")
+    cause = err.strerror or str(err)
+    return DatasetStoreError(f"cannot {action} {path}: {cause} ({fix})".replace("\n", " "))
+
+
+def _filesystem_from_uri(uri: str) -> tuple[pafs.FileSystem, str]:
+    """The pyarrow filesystem of ``uri``, with connect/request timeouts on S3 and GCS."""
+    try:
+        fs, path = pafs.FileSystem.from_uri(uri)
+    except (pa.ArrowException, OSError, ValueError) as err:
+        raise DatasetStoreError(
+            f"store URI {uri} is not usable ({err}); give a folder or a URI such as "
+            "s3://bucket/prefix?endpoint_override=host:9000"
+        ) from None
+    if isinstance(fs, pafs.S3FileSystem):
+        options = fs.__reduce__()[1][0]
+        retry = pafs.AwsStandardS3RetryStrategy(max_attempts=2)
+        fs = pafs.S3FileSystem(
+            **{
+                **options,
+                "connect_timeout": URI_CONNECT_TIMEOUT_S,
+                "request_timeout": URI_REQUEST_TIMEOUT_S,
+            },
+            retry_strategy=retry,
+        )
+    elif type(fs).__name__ == "GcsFileSystem":
+        options = fs.__reduce__()[1][0]
+        limit = _dt.timedelta(seconds=URI_RETRY_LIMIT_S)
+        fs = type(fs)(**{**options, "retry_time_limit": limit})
+    elif not isinstance(fs, pafs.LocalFileSystem):
+        raise DatasetStoreError(
+            f"store URI {uri}: taskgrasp cannot bound the time a {type(fs).__name__} call may "
+            "take; use a local folder, file://, s3:// or gs://"
+        )
+    return fs, path
+
+
+def _owner_tag() -> str:
+    """``<host>-<pid>`` of this process: staging folders carry it so ``clean`` can tell
+    a live writer's folder from a dead one's."""
+    return f"{socket.gethostname()}-{os.getpid()}"
+
+
+_STAGING = re.compile(r"\.staging-v[0-9.]+-(?:(?P<host>.+)-(?P<pid>\d+)-)?[0-9a-f]{12}")
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def staging_owner(folder_name: str) -> tuple[str | None, int | None, bool]:
+    """``(host, pid, alive)`` of the writer of a staging folder (alive: it may still write).
+
+    A folder of another host counts as alive (its process cannot be checked from here); a
+    folder written before the owner was recorded counts as dead.
+    """
+    match = _STAGING.fullmatch(folder_name)
+    if match is None or match["host"] is None:
+        return None, None, False
+    host, pid = match["host"], int(match["pid"])
+    if host != socket.gethostname():
+        return host, pid, True
+    return host, pid, _pid_alive(pid)
+
+
+class _Terminated(BaseException):
+    """SIGTERM arrived while a version was being written."""
+
+
+@contextlib.contextmanager
+def _sigterm_cleans_up():
+    """While writing, turn SIGTERM into an exception so the write's cleanup runs; then
+    deliver the signal again to the handler that was installed before."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.getsignal(signal.SIGTERM)
+    if previous in (signal.SIG_IGN, None):
+        yield
+        return
+
+    def terminated(signum, frame):
+        raise _Terminated()
+
+    signal.signal(signal.SIGTERM, terminated)
+    try:
+        yield
+    except _Terminated:
+        signal.signal(signal.SIGTERM, previous)
+        signal.raise_signal(signal.SIGTERM)  # the default action ends the process here
+        raise DatasetStoreError("SIGTERM while writing; nothing was published") from None
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _fsync_path(path: str, directory: bool = False) -> None:
+    fd = os.open(path, os.O_RDONLY | (os.O_DIRECTORY if directory else 0))
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync_tree(folder: str) -> None:
+    """fsync every folder under ``folder`` (bottom up) and ``folder`` itself (local disk)."""
+    for dirpath, _, _ in sorted(os.walk(folder), key=lambda w: -len(w[0])):
+        _fsync_path(dirpath, directory=True)
+
+
+@dataclass(frozen=True)
+class StoreEntry:
+    """One folder found by :meth:`DatasetStore.survey`.
+
+    ``state`` is ``ok`` (a published version whose manifest checks out), ``broken`` (a
+    version whose ``info.json`` is unreadable, garbled, edited or describes another version),
+    ``incomplete`` (a version folder without ``meta/info.json``), ``leftover`` (a staging
+    folder; ``owner_alive`` says whether its writer may still run) or ``foreign`` (a folder
+    that is no dataset, e.g. ``lost+found``). ``detail`` says why.
+    """
+
+    path: str
+    label: str
+    state: str
+    detail: str = ""
+    manifest: Manifest | None = None
+    owner_alive: bool = False
 
 
 class DatasetStore:
@@ -110,7 +284,7 @@ class DatasetStore:
         if filesystem is not None:
             self.fs, self.root = filesystem, root.rstrip("/")
         elif "://" in root:
-            self.fs, self.root = pafs.FileSystem.from_uri(root)
+            self.fs, self.root = _filesystem_from_uri(root)
             self.root = self.root.rstrip("/")
         else:
             self.fs, self.root = pafs.LocalFileSystem(), Path(root).resolve().as_posix()
@@ -129,17 +303,47 @@ class DatasetStore:
         return self.fs.get_file_info(path).type != pafs.FileType.NotFound
 
     def _children(self, path: str) -> list[pafs.FileInfo]:
-        if self.fs.get_file_info(path).type != pafs.FileType.Directory:
-            return []
-        return self.fs.get_file_info(pafs.FileSelector(path, recursive=False))
+        try:
+            if self.fs.get_file_info(path).type != pafs.FileType.Directory:
+                return []
+            return self.fs.get_file_info(pafs.FileSelector(path, recursive=False))
+        except OSError as err:
+            raise _io_error(err, path, "list") from None
+
+    def check_root(self) -> None:
+        """Raise :class:`DatasetStoreError` if the store root exists but is not a folder."""
+        try:
+            kind = self.fs.get_file_info(self.root).type
+        except OSError as err:
+            raise _io_error(err, self.uri, "reach the store") from None
+        if kind not in (pafs.FileType.Directory, pafs.FileType.NotFound):
+            raise DatasetStoreError(
+                f"the store {self.uri} is a file, not a folder; give --root (or "
+                "TASKGRASP_DATASETS) a folder"
+            )
+
+    def check_writable(self, name: str) -> None:
+        """Create ``<root>/<name>/`` and a probe file in it, so an unwritable store fails
+        before minutes of generating rows. Raises :class:`DatasetStoreError` naming the path."""
+        self.check_root()
+        folder = self._join(check_name(name))
+        probe = f"{folder}/.probe-{_owner_tag()}"
+        try:
+            self.fs.create_dir(folder, recursive=True)
+            with self.fs.open_output_stream(probe) as out:
+                out.write(b"probe")
+            self.fs.delete_file(probe)
+        except OSError as err:
+            raise _io_error(err, folder, "write to") from None
 
     def names(self) -> list[str]:
-        """Names of the datasets that have at least one published version."""
+        """Names of the datasets that have at least one published version (folders that are
+        no dataset name, e.g. ``lost+found``, are skipped; :meth:`survey` reports them)."""
         return sorted(
             info.base_name
             for info in self._children(self.root)
             if info.type == pafs.FileType.Directory
-            and not info.base_name.startswith(".")
+            and _is_name(info.base_name)
             and self.versions(info.base_name)
         )
 
@@ -156,6 +360,111 @@ class DatasetStore:
             if self._exists(f"{info.path}/meta/info.json"):
                 found.append(version)
         return sorted(found)
+
+    def survey(self) -> list[StoreEntry]:
+        """Every folder of the store with its state, without failing on damage.
+
+        Checks each published version's manifest (format, manifest checksum, row counts,
+        content digest, schema) but reads no data file; ``verify`` reads them.
+
+        Returns
+        -------
+        list of StoreEntry
+            Sorted by path.
+        """
+        self.check_root()
+        entries = []
+        for info in self._children(self.root):
+            if info.type != pafs.FileType.Directory or info.base_name.startswith("."):
+                continue
+            if not _is_name(info.base_name):
+                entries.append(
+                    StoreEntry(info.path, info.base_name, "foreign", "not a dataset name; skipped")
+                )
+                continue
+            entries.extend(self._survey_dataset(info.base_name))
+        return sorted(entries, key=lambda e: e.path)
+
+    def _survey_dataset(self, name: str) -> list[StoreEntry]:
+        entries = []
+        for info in self._children(self._join(name)):
+            if info.type != pafs.FileType.Directory:
+                continue  # e.g. the dataset card README.md beside the versions
+            folder = info.base_name
+            if folder.startswith(".staging-"):
+                host, pid, alive = staging_owner(folder)
+                owner = f"writer {host} pid {pid}" if host else "writer not recorded"
+                state = "running" if alive else "gone"
+                entries.append(
+                    StoreEntry(
+                        info.path,
+                        f"{name}/{folder}",
+                        "leftover",
+                        f"staging folder ({owner}, {state})",
+                        owner_alive=alive,
+                    )
+                )
+            elif _is_version(folder):
+                entries.append(self._survey_version(name, Version.parse(folder), info.path))
+            elif not folder.startswith("."):
+                entries.append(
+                    StoreEntry(
+                        info.path,
+                        f"{name}/{folder}",
+                        "foreign",
+                        "not a version folder (vMAJOR.MINOR.PATCH); skipped",
+                    )
+                )
+        return entries
+
+    def _survey_version(self, name: str, version: Version, path: str) -> StoreEntry:
+        label = f"{name}@{version}"
+        if not self._exists(f"{path}/meta/info.json"):
+            return StoreEntry(
+                path,
+                label,
+                "incomplete",
+                "no meta/info.json: an unfinished "
+                "write, or info.json was deleted; restore it or remove the folder",
+            )
+        try:
+            manifest = self._read_manifest(DatasetRef(name, version))
+            self._check_manifest(manifest, f"{path}/meta/info.json")
+        except (DatasetError, OSError) as err:
+            return StoreEntry(path, label, "broken", str(err))
+        return StoreEntry(path, label, "ok", manifest=manifest)
+
+    def clean(self, *, dry_run: bool = True) -> list[tuple[StoreEntry, str]]:
+        """Remove staging folders whose writer is gone (kill -9, power cut).
+
+        A staging folder whose writer still runs on this host, or was written on another host,
+        is kept. Incomplete version folders are reported, never removed: their data may be
+        recoverable by restoring ``meta/info.json``.
+
+        Parameters
+        ----------
+        dry_run : bool
+            Only say what would be removed (default).
+
+        Returns
+        -------
+        list of (StoreEntry, str)
+            Each leftover or incomplete folder and what was (or would be) done with it.
+        """
+        done = []
+        for entry in self.survey():
+            if entry.state == "leftover" and not entry.owner_alive:
+                if not dry_run:
+                    try:
+                        self.fs.delete_dir(entry.path)
+                    except OSError as err:
+                        raise _io_error(err, entry.path, "remove") from None
+                done.append((entry, "would remove" if dry_run else "removed"))
+            elif entry.state == "leftover":
+                done.append((entry, "kept (its writer may still run)"))
+            elif entry.state == "incomplete":
+                done.append((entry, "kept (restore meta/info.json or remove it by hand)"))
+        return done
 
     def resolve(self, ref: str | DatasetRef) -> DatasetRef:
         """Fill in the latest version when ``ref`` has none; check that the version exists."""
@@ -178,7 +487,9 @@ class DatasetStore:
 
     def manifest(self, ref: str | DatasetRef) -> Manifest:
         """Read and parse ``meta/info.json`` of a version (latest when none is given)."""
-        ref = self.resolve(ref)
+        return self._read_manifest(self.resolve(ref))
+
+    def _read_manifest(self, ref: DatasetRef) -> Manifest:
         where = f"{self.version_path(ref.name, ref.version)}/meta/info.json"
         try:
             with self.fs.open_input_stream(where) as stream:
@@ -256,9 +567,17 @@ class DatasetStore:
                 "folder, then write the version again"
             )
         table = table.cast(expected)
+        self.check_writable(name)
+        with _sigterm_cleans_up():
+            return self._write_version(
+                name, version, table, expected, kind, provenance, card, rows_per_file
+            )
+
+    def _write_version(self, name, version, table, expected, kind, provenance, card, rows_per_file):
+        ref, final = f"{name}@{version}", self.version_path(name, version)
         renames_atomically = isinstance(self.fs, pafs.LocalFileSystem)
         target = (  # where the files go: a staging folder, or in place on object stores
-            self._join(name, f".staging-{version.folder}-{uuid.uuid4().hex[:12]}")
+            self._join(name, f".staging-{version.folder}-{_owner_tag()}-{uuid.uuid4().hex[:12]}")
             if renames_atomically
             else final
         )
@@ -283,21 +602,47 @@ class DatasetStore:
             )
             self._write_bytes(target, "meta/info.json", manifest.to_json().encode())
             if renames_atomically:
-                if self._exists(final):  # another writer published meanwhile
-                    raise DatasetExistsError(f"{ref} was published by another writer meanwhile")
-                self.fs.move(target, final)
-        except BaseException:
+                self._publish(target, final, ref)
+        except BaseException as err:
             published = not renames_atomically and self._exists(f"{target}/meta/info.json")
             if self._exists(target) and not published:
                 self.fs.delete_dir(target)
+            if isinstance(err, OSError):
+                raise _io_error(err, target, f"write {ref} to") from None
             raise
         return manifest
+
+    def _publish(self, staging: str, final: str, ref: str) -> None:
+        """fsync the staged files' folders, rename the staging folder to ``final``, fsync the
+        parent; a rename that loses a race with another writer is reported as existing."""
+        _fsync_tree(staging)
+        if self._exists(final):  # another writer published meanwhile
+            raise DatasetExistsError(
+                f"{ref} already exists at {final}: another writer "
+                "published it meanwhile; nothing of this write was kept"
+            )
+        try:
+            os.rename(staging, final)
+        except OSError as err:
+            if self._exists(f"{final}/meta/info.json"):
+                raise DatasetExistsError(
+                    f"{ref} already exists at {final}: another writer published it meanwhile; "
+                    "nothing of this write was kept"
+                ) from None
+            raise _io_error(err, final, f"publish {ref} as") from None
+        _fsync_path(final.rsplit("/", 1)[0], directory=True)
 
     def _write_bytes(self, folder: str, relpath: str, data: bytes | pa.Buffer) -> FileEntry:
         path = f"{folder}/{relpath}"
         self.fs.create_dir(path.rsplit("/", 1)[0], recursive=True)
-        with self.fs.open_output_stream(path) as out:
-            out.write(data)
+        if isinstance(self.fs, pafs.LocalFileSystem):
+            with open(path, "wb") as out:  # a local file is fsynced before it is published
+                out.write(memoryview(data))
+                out.flush()
+                os.fsync(out.fileno())
+        else:
+            with self.fs.open_output_stream(path) as out:
+                out.write(data)
         return FileEntry(path=relpath, sha256=_sha256(data), size=len(data))
 
     def _write_data(self, staging: str, table: pa.Table, rows_per_file: int) -> list[FileEntry]:

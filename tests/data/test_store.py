@@ -19,6 +19,7 @@ from taskgrasp.data.errors import (
     DatasetIntegrityError,
     DatasetNotFoundError,
     DatasetSchemaError,
+    UnverifiedManifestWarning,
 )
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.refs import DatasetRef, Version
@@ -227,8 +228,16 @@ def test_hand_edited_manifest_digest_is_detected(tmp_path, glove_table):
     info = json.loads(info_path.read_text())
     info["data_files"][0]["rows"] = 299
     info_path.write_text(json.dumps(info))
-    with pytest.raises(DatasetIntegrityError, match="digest"):
+    with pytest.raises(DatasetIntegrityError, match="info.json fails its manifest_sha256"):
         store.load(NAME)
+    # a manifest without the checksum (written before it existed): the content digest still
+    # catches an edited file list, and a warning says the rest is unchecked
+    del info["manifest_sha256"]
+    info["num_rows"] = 299
+    info_path.write_text(json.dumps(info))
+    with pytest.warns(UnverifiedManifestWarning, match="no manifest_sha256"):
+        with pytest.raises(DatasetIntegrityError, match="content digest"):
+            store.load(NAME)
 
 
 def test_schema_registry_contract():
