@@ -13,6 +13,7 @@ datasets through it.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import fields
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,7 @@ import pyarrow as pa
 
 from taskgrasp import paths
 from taskgrasp.data import recipes
+from taskgrasp.data.errors import RecipeError
 from taskgrasp.data.manifest import Manifest
 from taskgrasp.data.recipes import Builder, DatasetRecipe
 from taskgrasp.data.store import DatasetStore
@@ -44,15 +46,48 @@ BUILDERS: dict[str, Builder] = {
 }
 
 
+_TASK_PARAMS = frozenset({"tasks", "demonstrators", "trials", "dt"})
+
+#: What each built-in builder produces (the recipe's ``source`` must say so) and the
+#: ``params`` it accepts.
+BUILDER_SOURCES: dict[str, str] = {
+    "glove_synthetic": "synthetic",
+    "object_library": "synthetic",
+    "thumb_labels": "synthetic",
+    "simulated_twc": "simulated",
+    "simulated_tms": "simulated",
+}
+BUILDER_PARAMS: dict[str, frozenset[str]] = {
+    "glove_synthetic": frozenset(f.name for f in fields(GloveSynthConfig)),
+    "object_library": frozenset({"objects"}),
+    "thumb_labels": frozenset({"objects"}),
+    "simulated_twc": _TASK_PARAMS,
+    "simulated_tms": _TASK_PARAMS,
+}
+
+
 def check_recipe(recipe: DatasetRecipe) -> DatasetRecipe:
-    """Return ``recipe`` after checking that its builder is a built-in one.
+    """Return ``recipe`` after checking its builder, its source and its params.
 
     Raises
     ------
     ValueError
-        If :data:`BUILDERS` has no builder of that name (the known ones are listed).
+        If :data:`BUILDERS` has no builder of that name (the known ones are listed), the
+        recipe's ``source`` is not what the builder produces, or a param is unknown.
     """
     recipes.check_builder(recipe, BUILDERS)
+    produces = BUILDER_SOURCES[recipe.builder]
+    if recipe.source != produces:
+        raise ValueError(
+            f"recipe {recipe.name}: source is {recipe.source!r} but builder {recipe.builder} "
+            f"produces {produces} data; set source: {produces}"
+        )
+    unknown = sorted(set(recipe.params) - BUILDER_PARAMS[recipe.builder])
+    if unknown:
+        raise ValueError(
+            f"recipe {recipe.name}: unknown params {unknown} for builder {recipe.builder}; "
+            f"known: {', '.join(sorted(BUILDER_PARAMS[recipe.builder]))}"
+        )
     return recipe
 
 
@@ -67,9 +102,13 @@ def load_recipe(
         If there is no such recipe, it does not parse, or is not valid.
     """
     path = paths.conf_dir() / "dataset" / f"{name}.yaml"
-    return recipes.load_recipe(
+    recipe = recipes.load_recipe(
         path, version=version, overrides=overrides, root=paths.project_root(), builders=BUILDERS
     )
+    try:
+        return check_recipe(recipe)
+    except ValueError as err:
+        raise RecipeError(f"{path}: {err}") from None
 
 
 def generate_table(recipe: DatasetRecipe) -> pa.Table:

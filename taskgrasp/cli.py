@@ -10,6 +10,7 @@ import argparse
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import pyarrow as pa
@@ -18,10 +19,9 @@ from tabulate import tabulate
 
 from taskgrasp import paths
 from taskgrasp.catalog import build_dataset, load_recipe
-from taskgrasp.data.errors import DatasetError, DatasetExistsError
+from taskgrasp.data.errors import DatasetError, DatasetExistsError, DatasetStoreError
 from taskgrasp.data.glove_layout import GLOVE_KINDS, GloveLayout
 from taskgrasp.data.manifest import Provenance
-from taskgrasp.data.refs import DatasetRef
 from taskgrasp.data.store import DatasetStore
 from taskgrasp.models.objects.cli import add_objects_parser
 from taskgrasp.planning.cli import add_plan_parser
@@ -51,21 +51,21 @@ def _store(args) -> DatasetStore:
 
 def cmd_list(args) -> int:
     store = _store(args)
-    rows = []
-    for name in store.names():
-        for version in store.versions(name):
-            m = store.manifest(DatasetRef(name, version))
-            rows.append(
-                [
-                    m.ref,
-                    m.kind,
-                    m.provenance.source,
-                    m.num_rows,
-                    f"{m.data_bytes / 1e6:.2f}",
-                    m.digest[:12],
-                    m.provenance.created_at,
-                ]
-            )
+    rows, notes, entries = [], [], store.survey()
+    for entry in entries:
+        m = entry.manifest
+        if entry.state == "ok":
+            p = m.provenance
+            size = f"{m.data_bytes / 1e6:.2f}"
+            rows.append([m.ref, m.kind, p.source, m.num_rows, size, m.digest[:12], p.created_at])
+        elif entry.state == "broken":
+            rows.append([entry.label, f"BROKEN: {entry.detail}", "", "", "", "", ""])
+        else:
+            notes.append(f"taskgrasp: warning: {entry.path}: {entry.state}: {entry.detail}")
+    for note in notes:
+        print(note, file=sys.stderr)
+    if any(e.state == "leftover" and not e.owner_alive for e in entries):
+        print("taskgrasp: remove leftovers with: taskgrasp datasets clean --yes", file=sys.stderr)
     if not rows:
         recipes = ", ".join(sorted(p.stem for p in (paths.conf_dir() / "dataset").glob("*.yaml")))
         print(
@@ -74,6 +74,18 @@ def cmd_list(args) -> int:
         )
         return 0
     print(tabulate(rows, headers=["dataset", "kind", "source", "rows", "MB", "digest", "created"]))
+    return 0
+
+
+def cmd_clean(args) -> int:
+    store = _store(args)
+    done = store.clean(dry_run=not args.yes)
+    for entry, action in done:
+        print(f"{action}: {entry.path} ({entry.detail})")
+    if not done:
+        print(f"no leftovers in {store.uri}")
+    elif not args.yes and any(action == "would remove" for _, action in done):
+        print("dry run: nothing was removed; run again with --yes to remove them")
     return 0
 
 
@@ -123,6 +135,8 @@ def cmd_verify(args) -> int:
     store = _store(args)
     try:
         manifest = store.verify(args.ref)
+    except DatasetStoreError:
+        raise  # the store cannot be read: an input error (exit 2), not a failed check
     except DatasetError as err:
         print(f"taskgrasp: verify FAILED: {err}", file=sys.stderr)
         return EXIT_FAILED
@@ -518,7 +532,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     datasets = commands.add_parser("datasets", help="list, show, build, verify, import datasets")
     ds = datasets.add_subparsers(dest="action", required=True)
-    ds.add_parser("list", help="every dataset version in the store").set_defaults(func=cmd_list)
+    ds.add_parser(
+        "list", help="every dataset version in the store (damaged ones as BROKEN rows)"
+    ).set_defaults(func=cmd_list)
+    clean = ds.add_parser(
+        "clean", help="remove staging folders left by killed writers (dry run without --yes)"
+    )
+    clean.add_argument("--yes", action="store_true", help="remove them (default: only list)")
+    clean.set_defaults(func=cmd_clean)
     show = ds.add_parser("show", help="schema, counts and provenance of NAME[@VERSION]")
     show.add_argument("ref", metavar="NAME[@VERSION]")
     show.set_defaults(func=cmd_show)
@@ -718,6 +739,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line(err: BaseException) -> str:
+    return " ".join(str(err).split())
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"taskgrasp: warning: {_one_line(message)}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``taskgrasp`` command; returns the exit code."""
     parser = build_parser()
@@ -728,9 +757,11 @@ def main(argv: list[str] | None = None) -> int:
     elif extra:
         parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
-        return args.func(args)
-    except (UsageError, DatasetError, ValueError) as err:
-        print(f"taskgrasp: error: {err}", file=sys.stderr)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warning
+            return args.func(args)
+    except (UsageError, DatasetError, ValueError, OSError) as err:
+        print(f"taskgrasp: error: {_one_line(err)}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("taskgrasp: interrupted; nothing was published", file=sys.stderr)

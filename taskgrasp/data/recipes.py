@@ -138,7 +138,10 @@ def build_dataset(
     ------
     DatasetExistsError
         If the version exists already (nothing is written).
+    DatasetStoreError
+        If the store cannot be written (checked before the rows are generated).
     """
+    store.check_writable(recipe.name)
     table = generate_table(recipe, builders)
     card = Path(recipe.card).read_text(encoding="utf-8") if recipe.card else None
     return store.write(
@@ -149,6 +152,21 @@ def build_dataset(
         provenance=recipe_provenance(recipe, code_commit),
         card=card,
     )
+
+
+#: Recipe keys an override may not change: they say what the builder produces and how it is
+#: labelled (a synthetic builder's rows must never be published as ``source recorded``).
+FIXED_KEYS = ("source", "builder", "kind")
+
+
+def _refuse_fixed_overrides(path: Path, overrides: Sequence[str]) -> None:
+    for item in overrides:
+        key = item.split("=", 1)[0].strip().lstrip("+~")
+        if key in FIXED_KEYS:
+            raise RecipeError(
+                f"{path}: {key!r} cannot be overridden ({item!r}): it is fixed by the recipe's "
+                "builder; override params.* or seed, or write a new recipe"
+            )
 
 
 def load_recipe(
@@ -184,6 +202,7 @@ def load_recipe(
         known = ", ".join(sorted(p.stem for p in path.parent.glob("*.yaml"))) or "none"
         folder = path.parent.relative_to(root) if path.parent.is_relative_to(root) else path.parent
         raise RecipeError(f"no recipe {path}; recipes in {folder}/: {known}")
+    _refuse_fixed_overrides(path, overrides)
     try:
         config = OmegaConf.merge(OmegaConf.load(path), OmegaConf.from_dotlist(list(overrides)))
         data = OmegaConf.to_container(config, resolve=True)
