@@ -118,6 +118,7 @@ def _utc_now() -> str:
 
 #: Timeouts of URI stores, so an unreachable endpoint fails in seconds instead of hanging.
 URI_CONNECT_TIMEOUT_S, URI_REQUEST_TIMEOUT_S, URI_RETRY_LIMIT_S = 3.0, 10.0, 5.0
+_URI_SCHEMES = ("file", "s3", "gs", "gcs")
 
 _FIXES = {
     errno.ENOSPC: "the disk is full: free space or point --root / TASKGRASP_DATASETS elsewhere",
@@ -138,12 +139,22 @@ def _io_error(err: OSError, path: str, action: str) -> DatasetStoreError:
 
 
 def _filesystem_from_uri(uri: str) -> tuple[pafs.FileSystem, str]:
-    """The pyarrow filesystem of ``uri``, with connect/request timeouts on S3 and GCS."""
+    """The pyarrow filesystem of ``uri``, with connect/request timeouts on S3 and GCS.
+
+    Other schemes (hdfs://, ...) are refused: their calls cannot be bounded in time.
+    """
+    scheme = uri.split("://", 1)[0].lower()
+    if scheme not in _URI_SCHEMES:
+        raise DatasetStoreError(
+            f"store URI {uri}: taskgrasp cannot bound the time a {scheme}:// call may take; "
+            f"use a local folder or one of {', '.join(s + '://' for s in _URI_SCHEMES)}"
+        )
     try:
         fs, path = pafs.FileSystem.from_uri(uri)
     except (pa.ArrowException, OSError, ValueError) as err:
+        first = str(err).splitlines()[0] if str(err) else type(err).__name__
         raise DatasetStoreError(
-            f"store URI {uri} is not usable ({err}); give a folder or a URI such as "
+            f"store URI {uri} is not usable ({first}); give a folder or a URI such as "
             "s3://bucket/prefix?endpoint_override=host:9000"
         ) from None
     if isinstance(fs, pafs.S3FileSystem):
@@ -161,11 +172,6 @@ def _filesystem_from_uri(uri: str) -> tuple[pafs.FileSystem, str]:
         options = fs.__reduce__()[1][0]
         limit = _dt.timedelta(seconds=URI_RETRY_LIMIT_S)
         fs = type(fs)(**{**options, "retry_time_limit": limit})
-    elif not isinstance(fs, pafs.LocalFileSystem):
-        raise DatasetStoreError(
-            f"store URI {uri}: taskgrasp cannot bound the time a {type(fs).__name__} call may "
-            "take; use a local folder, file://, s3:// or gs://"
-        )
     return fs, path
 
 
