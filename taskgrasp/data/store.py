@@ -117,7 +117,7 @@ def _utc_now() -> str:
 
 
 #: Timeouts of URI stores, so an unreachable endpoint fails in seconds instead of hanging.
-URI_CONNECT_TIMEOUT_S, URI_REQUEST_TIMEOUT_S, URI_RETRY_LIMIT_S = 3.0, 10.0, 5.0
+URI_CONNECT_TIMEOUT_S, URI_REQUEST_TIMEOUT_S, URI_RETRY_LIMIT_S = 3.0, 10.0, 3.0
 _URI_SCHEMES = ("file", "s3", "gs", "gcs")
 
 _FIXES = {
@@ -131,11 +131,13 @@ _FIXES = {
 }
 
 
-def _io_error(err: OSError, path: str, action: str) -> DatasetStoreError:
+def _io_error(err: OSError, path: str, action: str, fix: str | None = None) -> DatasetStoreError:
     """One line naming the path, the cause and the fix of an I/O failure."""
-    fix = _FIXES.get(err.errno, "check the path, its permissions and free space")
-    cause = err.strerror or str(err)
-    return DatasetStoreError(f"cannot {action} {path}: {cause} ({fix})".replace("\n", " "))
+    fix = fix or _FIXES.get(err.errno, "check the path, its permissions and free space")
+    cause = " ".join((err.strerror or str(err)).split())
+    if len(cause) > 240:  # remote stores answer with pages of retry diagnostics
+        cause = cause[:237] + "..."
+    return DatasetStoreError(f"cannot {action} {path}: {cause} ({fix})")
 
 
 def _filesystem_from_uri(uri: str) -> tuple[pafs.FileSystem, str]:
@@ -321,7 +323,8 @@ class DatasetStore:
         try:
             kind = self.fs.get_file_info(self.root).type
         except OSError as err:
-            raise _io_error(err, self.uri, "reach the store") from None
+            fix = "check the endpoint, the network and the credentials, or use a local --root"
+            raise _io_error(err, self.uri, "reach the store", fix) from None
         if kind not in (pafs.FileType.Directory, pafs.FileType.NotFound):
             raise DatasetStoreError(
                 f"the store {self.uri} is a file, not a folder; give --root (or "

@@ -267,13 +267,16 @@ def test_s3_store_has_timeouts_and_an_unreachable_endpoint_is_one_line():
     store = DatasetStore("s3://bucket/prefix?endpoint_override=http://127.0.0.1:9&scheme=http")
     options = store.fs.__reduce__()[1][0]
     assert (options["connect_timeout"], options["request_timeout"]) == (3.0, 10.0)
-    with pytest.raises(DatasetStoreError, match=r"cannot reach the store s3://bucket/prefix"):
+    with pytest.raises(
+        DatasetStoreError, match=r"cannot reach the store s3://bucket/prefix"
+    ) as err:
         store.survey()
+    assert "check the endpoint, the network and the credentials" in str(err.value)
 
 
 def test_gs_store_has_a_retry_limit():
     store = DatasetStore("gs://bucket/prefix")
-    assert store.fs.__reduce__()[1][0]["retry_time_limit"].total_seconds() == 5.0
+    assert store.fs.__reduce__()[1][0]["retry_time_limit"].total_seconds() == 3.0
 
 
 def test_unbounded_uri_schemes_are_refused():
