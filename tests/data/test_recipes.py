@@ -45,6 +45,8 @@ def test_rebuild_gives_same_digest_and_other_seed_does_not(tmp_path):
         ({"source": "real"}, "not one of synthetic"),
         ({"version": "1"}, "MAJOR.MINOR.PATCH"),
         ({"name": "Glove"}, "not valid"),
+        ({"source": "recorded"}, "builder glove_synthetic produces synthetic data"),
+        ({"params": {"n_trials": 1, "bogus": 1}}, r"unknown params \['bogus'\]"),
     ],
 )
 def test_bad_recipes_are_refused(changes, message):
