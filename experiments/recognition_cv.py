@@ -42,7 +42,7 @@ from taskgrasp.recognition.protocols import (
     evaluate,
     fold_table,
 )
-from taskgrasp.recognition.screening import screen_channels
+from taskgrasp.recognition.screening import excluded_channels, screen_channels
 from taskgrasp.recognition.selection import Candidate, nested_cv
 from taskgrasp.recognition.trajectories import TrajectorySet, trajectories_from_table
 from taskgrasp.recognition.type_mapping import type_mapping_table
@@ -185,8 +185,26 @@ def _dropped_table(results: dict, cfg: DictConfig) -> pd.DataFrame:
     return pd.concat(rows, ignore_index=True)[columns] if rows else pd.DataFrame(columns=columns)
 
 
-def data_table(manifest, tset: TrajectorySet) -> pd.DataFrame:
-    """What the run's data are: dataset, source, label kind, classes, channels, sessions."""
+def _exclude(rec, screening) -> tuple[str, ...]:
+    """``recognition.exclude_channels`` as channel names (one line on a bad value)."""
+    spec = rec.exclude_channels
+    spec = spec if isinstance(spec, str) or spec is None else list(spec)
+    try:
+        names = excluded_channels(spec, screening)
+        unknown = [n for n in names if n not in set(screening["channel"])]
+        if unknown:
+            raise ValueError(f"no channel {unknown}; channels: {', '.join(screening['channel'])}")
+    except ValueError as err:
+        raise SystemExit(f"taskgrasp: error: recognition.exclude_channels: {err}") from None
+    if names:
+        print(f"excluded from every fold ({spec if isinstance(spec, str) else 'listed'}): "
+              f"{', '.join(names)}")  # fmt: skip
+    return names
+
+
+def data_table(manifest, tset: TrajectorySet, excluded=(), spec=None) -> pd.DataFrame:
+    """What the run's data are: dataset, source, label kind, classes, channels (those kept,
+    and those excluded from every fold and why), sessions."""
     sessions = np.unique(tset.sessions) if tset.sessions is not None else []
     rows = [
         ("dataset", manifest.ref),
@@ -199,8 +217,20 @@ def data_table(manifest, tset: TrajectorySet) -> pd.DataFrame:
         ("channels", f"{len(tset.channels)}: {', '.join(tset.channels)}"),
         ("subjects", f"{len(np.unique(tset.subjects))}"),
         ("sessions", f"{len(sessions)}: {', '.join(sessions)}" if len(sessions) else "none"),
+        ("excluded channels", _excluded_text(excluded, spec)),
     ]
     return pd.DataFrame(rows, columns=["field", "value"])
+
+
+def _excluded_text(excluded, spec) -> str:
+    if not excluded:
+        return "none"
+    why = (
+        "flagged by the whole-dataset screening (every session's readings, no labels)"
+        if isinstance(spec, str)
+        else "listed in recognition.exclude_channels"
+    )
+    return f"{len(excluded)}: {', '.join(excluded)} ({why})"
 
 
 def _history_key(run) -> tuple[str, str]:
@@ -388,13 +418,17 @@ def main(cfg: DictConfig) -> None:
         tset = trajectories_from_table(store.load(manifest.ref), label_column=rec.label_column)
         if rec.resample_hz:
             tset = resample_set(tset, float(rec.resample_hz))
+        screening = screen_channels(tset)
+        excluded = _exclude(rec, screening)
+        tset = tset.without_channels(excluded) if excluded else tset
         context = {"source": source, "dataset": manifest.ref, "label_kind": tset.label_kind,
                    "n_classes": len(np.unique(tset.y)), "protocols": {}}  # fmt: skip
         print(f"{manifest.ref} ({source}): {len(tset)} trajectories, {tset.n_frames} frames, "
               f"{context['n_classes']} classes ({tset.label_kind}), {len(tset.channels)} "
               "channels")  # fmt: skip
-        run.log_table(data_table(manifest, tset), "recognition_data")
-        run.log_table(screen_channels(tset), "channel_screening")
+        run.log_table(data_table(manifest, tset, excluded, rec.exclude_channels),
+                      "recognition_data")  # fmt: skip
+        run.log_table(screening, "channel_screening")
 
         results, notes, folds = _run_protocols(cfg, run, tset, context)
         if folds:

@@ -41,6 +41,10 @@ recognition:
   n_jobs: 2                           # folds in parallel
   embedding_per_class: 20             # trajectories per type drawn in Fig. 33
   figure_protocol: unknown_objects    # protocol of Fig. 43 and the confusion matrices
+  exclude_channels: null              # channels left out of every fold: null | [names] |
+                                      # flagged = those the whole-dataset screening flags
+                                      # (label-free, every session: finds a channel pinned
+                                      # in a test session only, which a training fold cannot)
 # Directional session transfer (data with sessions): train on one session, test on another,
 # every ordered pair.
 protocols:

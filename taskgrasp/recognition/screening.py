@@ -246,6 +246,30 @@ def screen_channels(
     return pd.DataFrame(rows, columns=list(SCREEN_COLUMNS))
 
 
+def excluded_channels(spec, report: pd.DataFrame) -> tuple[str, ...]:
+    """The channels a run leaves out of every fold: none, those ``report`` flags, or a list.
+
+    Parameters
+    ----------
+    spec : None, "flagged" or sequence of str
+        None or empty: none. ``"flagged"``: every channel the whole-dataset screening
+        ``report`` (:func:`screen_channels`) flags; it reads every session's readings but no
+        label, so a channel pinned in a test session only is found too. A sequence: those
+        channel names.
+    report : pandas.DataFrame
+        :func:`screen_channels` of the whole dataset.
+    """
+    if not spec:
+        return ()
+    if isinstance(spec, str):
+        if spec != "flagged":
+            raise ValueError(
+                f"exclude_channels must be null, 'flagged' or a list of channel names; got {spec!r}"
+            )
+        return tuple(report.loc[report["flag"] != "", "channel"])
+    return tuple(str(c) for c in spec)
+
+
 def screening_lines(report: pd.DataFrame) -> list[str]:
     """One printable line per flagged channel of a :func:`screen_channels` table.
 

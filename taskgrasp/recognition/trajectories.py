@@ -8,6 +8,7 @@ cross-validation protocols (:mod:`taskgrasp.recognition.protocols`).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -159,6 +160,28 @@ class TrajectorySet:
             "subject": self.subjects,
             "session": self.sessions,
         }[by]
+
+    def without_channels(self, names) -> TrajectorySet:
+        """The same recordings without the channels ``names`` (each one of :attr:`channels`).
+
+        Raises
+        ------
+        ValueError
+            If a name is not a channel of the set, or every channel would go.
+        """
+        unknown = [n for n in names if n not in self.channels]
+        if unknown:
+            raise ValueError(
+                f"no channel {unknown} in these recordings; channels: {', '.join(self.channels)}"
+            )
+        keep = [i for i, c in enumerate(self.channels) if c not in set(names)]
+        if not keep:
+            raise ValueError("excluding every channel leaves nothing to recognise from")
+        return dataclasses.replace(
+            self,
+            X=as_trajectory_array([x[:, keep] for x in self.X]),
+            channels=tuple(self.channels[i] for i in keep),
+        )
 
     def subset(self, index: np.ndarray) -> TrajectorySet:
         """The trajectories at ``index`` (int indices or a boolean mask)."""
