@@ -9,17 +9,30 @@
 - Every run logs the resolved config as flattened params and as YAML, tags for the experiment,
   the code commit and each dataset used (name@version, digest, source), and its datasets as
   run inputs carrying the manifest's digest.
+- Every run is tagged with the host and PID (and the PID's start time) of the process that
+  owns it. A run whose process is gone (or whose PID now belongs to another process) is set
+  KILLED at the next run start on the same host, with a ``taskgrasp.reaped`` tag; a sweep that
+  ends marks its children still RUNNING as KILLED; SIGTERM/SIGINT end a run KILLED.
+- A SQLite store is created under a file lock (``<db>.lock``) in a temporary file renamed into
+  place, so concurrent first runs and a full disk never leave it half-migrated.
+- Overrides are checked before any data loading (:func:`validate_config`): one line, exit 2.
 """
 
 from __future__ import annotations
 
 import atexit
 import contextlib
+import fcntl
 import io
 import json
 import os
 import re
+import signal
+import socket
+import sys
 import tempfile
+import threading
+import time
 import warnings
 from collections.abc import Iterator
 from pathlib import Path
@@ -33,9 +46,11 @@ from omegaconf import DictConfig, OmegaConf
 
 from taskgrasp import paths
 from taskgrasp.data.errors import DatasetError
+from taskgrasp.data.refs import Version, check_name
 
 PARENT_RUN_ENV = "TASKGRASP_MLFLOW_PARENT_RUN_ID"
 PARENT_RUN_FILE = ".mlflow_parent_run_id"
+LAUNCHER_PID_ENV = "TASKGRASP_SWEEP_LAUNCHER_PID"
 _MAX_PARAM_VALUE = 6000  # MLflow's limit on a param value
 
 
@@ -74,6 +89,348 @@ def experiment_id(name: str) -> str:
         return mlflow.get_experiment_by_name(name).experiment_id
 
 
+# -- a safe first setup of a SQLite store ---------------------------------------------------
+
+
+class TrackingStoreError(Exception):
+    """The MLflow store cannot be created or opened (one line naming the database and the fix)."""
+
+
+def _sqlite_path(uri: str) -> Path | None:
+    """The database file of a ``sqlite:///`` URI, else None."""
+    return Path(uri.removeprefix("sqlite:///")).resolve() if uri.startswith("sqlite:///") else None
+
+
+@contextlib.contextmanager
+def _store_lock(database: Path) -> Iterator[None]:
+    """Hold an exclusive ``fcntl.flock`` on ``<database>.lock`` (released when the process dies)."""
+    with open(database.with_name(database.name + ".lock"), "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+def _build_database(database: Path) -> None:
+    """Create and migrate a fresh MLflow database in a temporary file, then rename it in place.
+
+    A failure (a full disk, a kill) leaves no ``database``, only a temporary file that is removed
+    here or replaced by the next attempt: never a half-migrated store.
+    """
+    import sqlalchemy
+    from mlflow.store.db.utils import _initialize_tables, _verify_schema
+
+    partial = database.with_name(f".{database.name}.init-{os.getpid()}")
+    engine = sqlalchemy.create_engine(f"sqlite:///{partial}")
+    try:
+        _initialize_tables(engine)
+        _verify_schema(engine)
+        engine.dispose()
+        with open(partial, "rb+") as handle:
+            os.fsync(handle.fileno())
+        os.replace(partial, database)
+        folder = os.open(database.parent, os.O_RDONLY)
+        try:
+            os.fsync(folder)
+        finally:
+            os.close(folder)
+    finally:
+        engine.dispose()
+        for leftover in (partial, partial.with_name(partial.name + "-journal")):
+            leftover.unlink(missing_ok=True)
+
+
+def _check_database(database: Path) -> None:
+    """Raise if ``database`` is not a fully migrated MLflow store."""
+    import sqlalchemy
+    from mlflow.store.db.utils import _all_tables_exist, _verify_schema
+
+    engine = sqlalchemy.create_engine(f"sqlite:///{database}")
+    try:
+        if not _all_tables_exist(engine):
+            raise TrackingStoreError("it lacks MLflow's tables")
+        _verify_schema(engine)
+    finally:
+        engine.dispose()
+
+
+def prepare_store(uri: str) -> str:
+    """Make sure a ``sqlite:///`` store exists and is fully migrated; return ``uri``.
+
+    Creation happens under a file lock next to the database, so two experiments started at once
+    on a fresh store both succeed. Other URIs are returned unchanged (MLflow opens them).
+
+    Raises
+    ------
+    TrackingStoreError
+        One line naming the database, what is wrong and how to recover.
+    """
+    database = _sqlite_path(uri)
+    if database is None:
+        return uri
+    stage = "create"
+    try:
+        database.parent.mkdir(parents=True, exist_ok=True)
+        with _store_lock(database):
+            if not database.exists() or database.stat().st_size == 0:
+                _build_database(database)
+            stage = "open"
+            _check_database(database)
+    except Exception as err:  # OSError, sqlite/SQLAlchemy errors, MlflowException
+        reason = " ".join(str(getattr(err, "orig", None) or err).split())[:300]
+        if stage == "create":
+            fix = "free space or fix the folder's permissions and rerun (nothing was written)"
+        else:
+            fix = (
+                f"move it aside (mv {database} {database}.broken) and rerun to start a fresh "
+                f"store, or migrate it with `mlflow db upgrade sqlite:///{database}`"
+            )
+        raise TrackingStoreError(
+            f"cannot {stage} the MLflow store {database}: {reason}; {fix}"
+        ) from None
+    return uri
+
+
+def _connect(configured: str | None) -> None:
+    """Point MLflow at the tracking store (created if new) or exit with one line."""
+    try:
+        mlflow.set_tracking_uri(prepare_store(tracking_uri(configured)))
+    except TrackingStoreError as err:
+        print(f"taskgrasp: error: {err}", file=sys.stderr)
+        raise SystemExit(1) from None
+
+
+# -- runs reach a terminal state ------------------------------------------------------------
+
+HOST_TAG, PID_TAG, PID_START_TAG = "taskgrasp.host", "taskgrasp.pid", "taskgrasp.pid_start"
+REAPED_TAG = "taskgrasp.reaped"
+
+
+def process_start(pid: int) -> str | None:
+    """The start time of process ``pid`` (clock ticks after boot), None if it is not running.
+
+    Zombies count as not running. Without ``/proc`` (not Linux) a live PID gives ``""``: its
+    start time is unknown.
+    """
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except FileNotFoundError:
+        if Path("/proc/self/stat").exists():
+            return None
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return None
+        except PermissionError:
+            pass
+        return ""
+    fields = text.rsplit(")", 1)[1].split()  # after "pid (comm)": field 3 onwards
+    return None if fields[0] in ("Z", "X") else fields[19]  # field 22: starttime
+
+
+def owner_tags() -> dict[str, str]:
+    """Tags naming this process: host, PID and the PID's start time."""
+    pid = os.getpid()
+    return {
+        HOST_TAG: socket.gethostname(),
+        PID_TAG: str(pid),
+        PID_START_TAG: process_start(pid) or "",
+    }
+
+
+def _owner_alive(tags: dict[str, str]) -> bool:
+    """Whether the process named by a run's owner tags still runs (and is the same process)."""
+    try:
+        pid = int(tags[PID_TAG])
+    except (KeyError, ValueError):
+        return True  # not ours to judge
+    start = process_start(pid)
+    if start is None:
+        return False
+    recorded = tags.get(PID_START_TAG, "")
+    return not (start and recorded) or start == recorded
+
+
+def _terminate(client, run_id: str, status: str, reason: str) -> None:
+    client.set_tag(run_id, REAPED_TAG, reason[:5000])
+    client.set_terminated(run_id, status, end_time=int(time.time() * 1000))
+
+
+def reap_runs(client=None) -> list[str]:
+    """Set KILLED every RUNNING run of this store owned by a process of this host that is gone.
+
+    A PID that is alive but started at another time is another process (the PID was reused).
+    Runs without owner tags, or of other hosts, are left alone.
+
+    Returns
+    -------
+    list of str
+        The ids of the runs reaped.
+    """
+    client = client or mlflow.MlflowClient()
+    host = socket.gethostname()
+    experiments = [e.experiment_id for e in client.search_experiments()]
+    if not experiments:
+        return []
+    quoted = host.replace("'", "\\'")
+    running = client.search_runs(
+        experiments,
+        filter_string=f"attributes.status = 'RUNNING' and tags.{HOST_TAG} = '{quoted}'",
+        max_results=50000,
+    )
+    reaped = []
+    stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    for run in running:
+        if not _owner_alive(run.data.tags):
+            pid = run.data.tags.get(PID_TAG)
+            _terminate(
+                client, run.info.run_id, "KILLED",
+                f"process {pid} on {host} ended without closing the run; "
+                f"reaped at {stamp} by process {os.getpid()}",
+            )  # fmt: skip
+            reaped.append(run.info.run_id)
+    if reaped:
+        print(
+            f"taskgrasp: set {len(reaped)} run(s) left RUNNING by dead processes to KILLED: "
+            + ", ".join(reaped),
+            file=sys.stderr,
+        )
+    return reaped
+
+
+def _end_children(parent_id: str, status: str) -> None:
+    """Set KILLED the children of a sweep's parent run that are still RUNNING when it ends."""
+    client = mlflow.MlflowClient()
+    parent = client.get_run(parent_id)
+    children = client.search_runs(
+        [parent.info.experiment_id],
+        filter_string=f"tags.mlflow.parentRunId = '{parent_id}' and attributes.status = 'RUNNING'",
+    )
+    for child in children:
+        _terminate(client, child.info.run_id, "KILLED", f"its sweep ended ({status}) first")
+
+
+class RunInterrupted(BaseException):
+    """Raised in an experiment by SIGTERM/SIGINT (a BaseException: ``except Exception`` won't
+    swallow it)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _signals_raise() -> Iterator[None]:
+    """While inside, SIGTERM and SIGINT raise :class:`RunInterrupted` (once; repeats ignored)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    fired = []
+
+    def handler(signum, frame):
+        if not fired:
+            fired.append(signum)
+            raise RunInterrupted(signum)
+
+    previous = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        yield
+    finally:
+        for signum, old in previous.items():
+            signal.signal(signum, old)
+
+
+def _die_with_parent() -> None:
+    """In a sweep's worker: SIGTERM this process when its launcher (the parent) is gone.
+
+    A daemon thread polls the parent PID once a second (loky workers outlive a killed
+    launcher otherwise); the SIGTERM ends the job's run KILLED.
+    """
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    threading.Thread(target=watch, name="taskgrasp-parent-watch", daemon=True).start()
+
+
+# -- overrides checked before any data loading ----------------------------------------------
+
+
+class ConfigError(ValueError):
+    """A bad config value (one line naming the key and the fix)."""
+
+
+def _positive_int(key: str, value: Any) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ConfigError(f"{key}={value!r} must be a positive integer, e.g. {key}=4")
+
+
+def _name_list(key: str, value: Any) -> None:
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+        raise ConfigError(
+            f"{key}={value!r} must be a list of names, e.g. {key}=[thumb_mp,index_mp]"
+        )
+
+
+def _integer(key: str, value: Any) -> None:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ConfigError(f"{key}={value!r} must be an integer, e.g. {key}=0")
+
+
+#: Checks of config keys shared by experiments: ``key -> check(key, value)``.
+CHECKS = {
+    "seed": _integer,
+    "summary.max_per_type": _positive_int,
+    "summary.sensors": _name_list,
+}
+
+
+def _dataset_specs(node: Any, prefix: str = "") -> Iterator[tuple[str, dict]]:
+    """Every ``{name, version, ...}`` dataset spec in a resolved config, with its key."""
+    if isinstance(node, dict):
+        if "name" in node and "version" in node and ("builder" in node or "kind" in node):
+            yield prefix.rstrip("."), node
+        for key, value in node.items():
+            yield from _dataset_specs(value, f"{prefix}{key}.")
+
+
+def _check_dataset(key: str, spec: dict) -> None:
+    try:
+        check_name(str(spec["name"]))
+    except ValueError as err:
+        raise ConfigError(f"{key}.name: {err}") from None
+    if spec["version"] is not None:
+        try:
+            Version.parse(str(spec["version"]))
+        except ValueError as err:
+            raise ConfigError(f"{key}.version: {err}") from None
+
+
+def validate_config(resolved: dict[str, Any]) -> None:
+    """Check the keys in :data:`CHECKS` and every dataset spec of a resolved config.
+
+    Raises
+    ------
+    ConfigError
+        On the first bad value, naming the key and a valid example.
+    """
+    for key, check in CHECKS.items():
+        node: Any = resolved
+        for part in key.split("."):
+            node = node.get(part, _MISSING) if isinstance(node, dict) else _MISSING
+        if node is not _MISSING:
+            check(key, node)
+    for key, spec in _dataset_specs(resolved):
+        _check_dataset(key, spec)
+
+
+_MISSING = object()
+
+
 def flatten(config: Any, prefix: str = "") -> dict[str, str]:
     """Flatten a nested dict/list config into ``{"a.b.0": "value"}`` with valid MLflow keys."""
     items: dict[str, str] = {}
@@ -101,7 +458,8 @@ class MlflowSweepCallback(Callback):
         self._parent: str | None = None
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        mlflow.set_tracking_uri(tracking_uri(config.tracking.uri))
+        _connect(config.tracking.uri)
+        reap_runs()
         overrides = list(config.hydra.overrides.task)
         client = mlflow.MlflowClient()
         run = client.create_run(
@@ -111,16 +469,26 @@ class MlflowSweepCallback(Callback):
                 "taskgrasp.experiment": config.experiment.name,
                 "taskgrasp.sweep": "parent",
                 "taskgrasp.code_commit": paths.code_commit(),
+                **owner_tags(),
             },
         )
         client.log_param(run.info.run_id, "sweep.overrides", " ".join(overrides)[:6000])
         self._parent = run.info.run_id
         os.environ[PARENT_RUN_ENV] = self._parent
+        os.environ[LAUNCHER_PID_ENV] = str(os.getpid())  # workers watch this process
         sweep_dir = Path(config.hydra.sweep.dir)
         sweep_dir.mkdir(parents=True, exist_ok=True)
         (sweep_dir / PARENT_RUN_FILE).write_text(self._parent)
         # Hydra skips on_multirun_end when a job fails: the parent must not stay RUNNING.
         atexit.register(self._close, "FAILED")
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGTERM, self._on_signal)
+
+    def _on_signal(self, signum, frame) -> None:
+        """SIGTERM to the launcher: the sweep ends KILLED (joblib stops its workers)."""
+        signal.signal(signum, signal.SIG_IGN)
+        self._close("KILLED")
+        raise SystemExit(128 + signum)
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         try:  # a summary that fails leaves the jobs' parent FINISHED (Hydra shows the error)
@@ -131,9 +499,10 @@ class MlflowSweepCallback(Callback):
 
     def _close(self, status: str) -> None:
         if self._parent is not None:
-            mlflow.MlflowClient().set_terminated(self._parent, status)
+            parent, self._parent = self._parent, None
+            mlflow.MlflowClient().set_terminated(parent, status)
+            _end_children(parent, status)
             os.environ.pop(PARENT_RUN_ENV, None)
-            self._parent = None
 
 
 def sweep_summary(parent_id: str, spec) -> Any:
@@ -252,8 +621,21 @@ def _parent_run_id(hydra_cfg) -> str | None:
 
 @contextlib.contextmanager
 def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
-    """Start the MLflow run of one Hydra job (a child of the sweep's parent in a multirun)."""
-    mlflow.set_tracking_uri(tracking_uri(cfg.tracking.uri))
+    """Start the MLflow run of one Hydra job (a child of the sweep's parent in a multirun).
+
+    Before the run: the config is validated (a bad override exits 2 with one line, no run made),
+    the store is prepared and runs left RUNNING by dead processes of this host are reaped. In
+    the run: SIGTERM/SIGINT end it KILLED (exit 128 + signal); in a sweep's worker, the death of
+    the launcher does too.
+    """
+    resolved = _job_config(cfg)
+    try:
+        validate_config(resolved)
+    except ConfigError as err:
+        print(f"taskgrasp: error: {err}", file=sys.stderr)
+        raise SystemExit(2) from None
+    _connect(cfg.tracking.uri)
+    reap_runs()
     name = cfg.experiment.name
     hydra_cfg = HydraConfig.get()
     overrides = list(hydra_cfg.overrides.task)
@@ -263,22 +645,32 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
         "taskgrasp.code_commit": paths.code_commit(),
         "taskgrasp.overrides": " ".join(overrides)[:5000],
         "taskgrasp.sweep": "child" if parent else "single",
+        **owner_tags(),
     }
+    if parent and os.environ.get(LAUNCHER_PID_ENV) == str(os.getppid()):
+        _die_with_parent()  # a local worker process (joblib/loky) of the sweep's launcher
     run_name = f"{name} {' '.join(overrides)}".strip()[:250]
-    with mlflow.start_run(
-        experiment_id=experiment_id(name), run_name=run_name, parent_run_id=parent, tags=tags
-    ) as run:
-        resolved = _job_config(cfg)
-        params = flatten(resolved)
-        keys = sorted(params)
-        for start in range(0, len(keys), 100):  # MLflow takes at most 100 params per call
-            mlflow.log_params({k: params[k] for k in keys[start : start + 100]})
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "config.yaml"
-            path.write_text(OmegaConf.to_yaml(cfg, resolve=True))
-            mlflow.log_artifact(str(path), "config")
+    with (
+        _signals_raise(),
+        mlflow.start_run(
+            experiment_id=experiment_id(name), run_name=run_name, parent_run_id=parent, tags=tags
+        ) as run,
+    ):
         try:
+            params = flatten(resolved)
+            keys = sorted(params)
+            for start in range(0, len(keys), 100):  # MLflow takes at most 100 params per call
+                mlflow.log_params({k: params[k] for k in keys[start : start + 100]})
+            with tempfile.TemporaryDirectory() as tmp:
+                path = Path(tmp) / "config.yaml"
+                path.write_text(OmegaConf.to_yaml(cfg, resolve=True))
+                mlflow.log_artifact(str(path), "config")
             yield TrackedRun(run)
         except DatasetError as err:  # a user mistake: one line, not a traceback
             mlflow.set_tag("taskgrasp.error", str(err)[:5000])
             raise SystemExit(f"taskgrasp: error: {err}") from None
+        except RunInterrupted as err:
+            mlflow.set_tag("taskgrasp.error", f"interrupted by {err}")
+            mlflow.end_run("KILLED")
+            print(f"taskgrasp: run {run.info.run_id} interrupted by {err}: KILLED", file=sys.stderr)
+            raise SystemExit(128 + err.signum) from None

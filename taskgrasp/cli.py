@@ -7,6 +7,7 @@ what is wrong and how to fix it, and a non-zero exit code; never a traceback.
 from __future__ import annotations
 
 import argparse
+import signal
 import subprocess
 import sys
 import time
@@ -477,7 +478,16 @@ def cmd_run(args) -> int:
             f"no experiment {args.experiment!r}; experiments: {', '.join(names) or 'none'}"
         )
     command = [sys.executable, "-m", f"experiments.{args.experiment}", *args.overrides]
-    return subprocess.run(command, cwd=paths.project_root()).returncode
+    child = subprocess.Popen(command, cwd=paths.project_root())
+    # SIGTERM/SIGINT/SIGHUP go on to the experiment, which ends its run KILLED: no orphan
+    forwarded = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
+    previous = {s: signal.signal(s, lambda signum, _: child.send_signal(signum)) for s in forwarded}
+    try:
+        code = child.wait()
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+    return 128 - code if code < 0 else code
 
 
 IMPORT_GLOVE_HELP = r"""Import a folder of glove recordings, one per file, as a new dataset version.
