@@ -341,18 +341,27 @@ def _signals_raise() -> Iterator[None]:
             signal.signal(signum, old)
 
 
-def _die_with_parent() -> None:
-    """In a sweep's worker: SIGTERM this process when its launcher (the parent) is gone.
+_WATCHING: list[int] = []  # the launcher PID this worker process already watches
 
-    A daemon thread polls the parent PID once a second (loky workers outlive a killed
-    launcher otherwise); the SIGTERM ends the job's run KILLED.
+
+def _die_with_parent() -> None:
+    """In a sweep's worker: end this process when its launcher (the parent) is gone.
+
+    A daemon thread, started once per worker and kept across its jobs, polls the parent PID
+    once a second (loky workers, busy or idle, outlive a killed launcher otherwise). It sends
+    SIGTERM, which ends a job's run KILLED, then exits the process 10 s later at the latest.
     """
     parent = os.getppid()
+    if parent in _WATCHING:
+        return
+    _WATCHING.append(parent)
 
     def watch() -> None:
         while os.getppid() == parent:
             time.sleep(1.0)
         os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(10.0)
+        os._exit(128 + signal.SIGTERM)
 
     threading.Thread(target=watch, name="taskgrasp-parent-watch", daemon=True).start()
 
