@@ -50,7 +50,7 @@ from taskgrasp.data.refs import Version, check_name
 
 PARENT_RUN_ENV = "TASKGRASP_MLFLOW_PARENT_RUN_ID"
 PARENT_RUN_FILE = ".mlflow_parent_run_id"
-LAUNCHER_PID_ENV = "TASKGRASP_SWEEP_LAUNCHER_PID"
+LAUNCHER_ENV = "TASKGRASP_SWEEP_LAUNCHER"  # host:pid:start of the launcher
 _MAX_PARAM_VALUE = 6000  # MLflow's limit on a param value
 
 
@@ -366,6 +366,20 @@ def _die_with_parent() -> None:
     threading.Thread(target=watch, name="taskgrasp-parent-watch", daemon=True).start()
 
 
+def _watch_launcher() -> None:
+    """In a sweep's job on the launcher's host: die with the launcher, or refuse to start
+    if it is already gone (a job a loky worker took from its queue after the launcher died)."""
+    host, _, rest = os.environ.get(LAUNCHER_ENV, "").partition(":")
+    pid, _, start = rest.partition(":")
+    if host != socket.gethostname() or not pid.isdigit() or int(pid) == os.getpid():
+        return  # another host (SLURM, Ray) or the launcher itself runs the job
+    if not _owner_alive({PID_TAG: pid, PID_START_TAG: start}):
+        print(f"taskgrasp: error: the sweep's launcher (process {pid}) is gone", file=sys.stderr)
+        os._exit(1)
+    if os.getppid() == int(pid):
+        _die_with_parent()
+
+
 # -- overrides checked before any data loading ----------------------------------------------
 
 
@@ -484,7 +498,8 @@ class MlflowSweepCallback(Callback):
         client.log_param(run.info.run_id, "sweep.overrides", " ".join(overrides)[:6000])
         self._parent = run.info.run_id
         os.environ[PARENT_RUN_ENV] = self._parent
-        os.environ[LAUNCHER_PID_ENV] = str(os.getpid())  # workers watch this process
+        owner = owner_tags()  # local workers watch this process
+        os.environ[LAUNCHER_ENV] = f"{owner[HOST_TAG]}:{owner[PID_TAG]}:{owner[PID_START_TAG]}"
         sweep_dir = Path(config.hydra.sweep.dir)
         sweep_dir.mkdir(parents=True, exist_ok=True)
         (sweep_dir / PARENT_RUN_FILE).write_text(self._parent)
@@ -656,8 +671,8 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
         "taskgrasp.sweep": "child" if parent else "single",
         **owner_tags(),
     }
-    if parent and os.environ.get(LAUNCHER_PID_ENV) == str(os.getppid()):
-        _die_with_parent()  # a local worker process (joblib/loky) of the sweep's launcher
+    if parent:
+        _watch_launcher()
     run_name = f"{name} {' '.join(overrides)}".strip()[:250]
     with (
         _signals_raise(),

@@ -184,9 +184,10 @@ def _sweep_fault(root: Path, victim: str) -> dict:
         _kill_group(proc)
     left_after_sweep = len(probe.running())
     follow = probe.run()
-    statuses = {}
+    statuses, reaped = {}, []
     for _, status, tags in probe.runs():
         statuses.setdefault(tags.get("taskgrasp.sweep"), []).append(status)
+        reaped += [tags.get("taskgrasp.sweep")] if "taskgrasp.reaped" in tags else []
     return {
         "fault": f"kill -9 of a sweep's {victim}",
         "outcome": (
@@ -194,7 +195,7 @@ def _sweep_fault(root: Path, victim: str) -> dict:
             f"{left_after_sweep} RUNNING before the next run, next run exit {follow.returncode}; "
             f"parent {','.join(statuses.get('parent', []))}"
         ),
-        "workers_gone": workers_gone, "follow": follow, "statuses": statuses,
+        "workers_gone": workers_gone, "follow": follow, "statuses": statuses, "reaped": reaped,
         "running": len(probe.running()), "lost": probe.lost(before),
     }  # fmt: skip
 

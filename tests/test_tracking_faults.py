@@ -31,8 +31,8 @@ def test_kill_9_of_the_launcher_leaves_no_running_run_after_the_next_run(tmp_pat
     result = probe.fault_kill_launcher(tmp_path)
     assert result["workers_gone"]  # the loky workers die with their launcher
     assert result["follow"].returncode == 0
-    assert "left RUNNING by dead processes to KILLED" in result["follow"].stderr
     assert result["statuses"]["parent"] == ["KILLED"]
+    assert "parent" in result["reaped"]  # by the next run (or a job started after the kill)
     assert "RUNNING" not in result["statuses"]["child"]
     assert result["running"] == 0 and result["lost"] == "none"
 
