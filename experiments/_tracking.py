@@ -25,6 +25,7 @@ import contextlib
 import fcntl
 import io
 import json
+import logging
 import os
 import re
 import signal
@@ -123,7 +124,11 @@ def _build_database(database: Path) -> None:
 
     partial = database.with_name(f".{database.name}.init-{os.getpid()}")
     engine = sqlalchemy.create_engine(f"sqlite:///{partial}")
+    quiet = [logging.getLogger(n) for n in ("mlflow.store.db.utils", "alembic")]
+    levels = [logger.level for logger in quiet]
     try:
+        for logger in quiet:  # their INFO lines would precede a one-line error
+            logger.setLevel(logging.WARNING)
         _initialize_tables(engine)
         _verify_schema(engine)
         engine.dispose()
@@ -136,6 +141,8 @@ def _build_database(database: Path) -> None:
         finally:
             os.close(folder)
     finally:
+        for logger, level in zip(quiet, levels, strict=True):
+            logger.setLevel(level)
         engine.dispose()
         for leftover in (partial, partial.with_name(partial.name + "-journal")):
             leftover.unlink(missing_ok=True)
