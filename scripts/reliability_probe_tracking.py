@@ -3,7 +3,7 @@
 Every fault runs the real ``glove_summary`` experiment on a tiny synthetic glove table in a
 temporary folder (its own dataset store and SQLite MLflow store), never the project's stores:
 
-    PYTHONPATH=$PWD /work/main/.venv/bin/python scripts/reliability_probe_tracking.py
+    PYTHONPATH=$PWD .venv/bin/python scripts/reliability_probe_tracking.py
 
 "runs left RUNNING" is counted after the next run (which reaps the runs of dead processes);
 "data lost" compares the store's runs and the dataset digest before and after the fault.
