@@ -35,7 +35,7 @@ import tempfile
 import threading
 import time
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -328,21 +328,31 @@ class RunInterrupted(BaseException):
 
 
 @contextlib.contextmanager
-def _signals_raise() -> Iterator[None]:
-    """While inside, SIGTERM and SIGINT raise :class:`RunInterrupted` (once; repeats ignored)."""
+def _signals_raise() -> Iterator[Callable[[], None]]:
+    """While inside, SIGTERM and SIGINT raise :class:`RunInterrupted` (once; repeats ignored).
+
+    Yields ``arm``: a signal that comes before ``arm()`` (while MLflow creates the run) is held
+    and raised by ``arm()``, inside the code that ends the run KILLED; after it, at once.
+    """
     if threading.current_thread() is not threading.main_thread():
-        yield
+        yield lambda: None
         return
-    fired = []
+    fired, armed = [], []
 
     def handler(signum, frame):
         if not fired:
             fired.append(signum)
-            raise RunInterrupted(signum)
+            if armed:
+                raise RunInterrupted(signum)
+
+    def arm() -> None:
+        armed.append(True)
+        if fired:
+            raise RunInterrupted(fired[0])
 
     previous = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
     try:
-        yield
+        yield arm
     finally:
         for signum, old in previous.items():
             signal.signal(signum, old)
@@ -682,12 +692,13 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
         _watch_launcher()
     run_name = f"{name} {' '.join(overrides)}".strip()[:250]
     with (
-        _signals_raise(),
+        _signals_raise() as arm,
         mlflow.start_run(
             experiment_id=experiment_id(name), run_name=run_name, parent_run_id=parent, tags=tags
         ) as run,
     ):
         try:
+            arm()  # a signal that came while the run was created ends it KILLED here
             params = flatten(resolved)
             keys = sorted(params)
             for start in range(0, len(keys), 100):  # MLflow takes at most 100 params per call

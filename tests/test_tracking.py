@@ -173,3 +173,25 @@ def test_a_foreign_database_is_one_line_with_the_fix(tmp_path):
     with pytest.raises(_tracking.TrackingStoreError) as err:
         _tracking.prepare_store(f"sqlite:///{database}")
     assert f"mv {database} {database}.broken" in str(err.value)
+
+
+def test_a_signal_while_the_run_is_created_is_held_until_armed():
+    import os
+    import signal
+    import time
+
+    from experiments._tracking import RunInterrupted, _signals_raise
+
+    with _signals_raise() as arm:
+        os.kill(os.getpid(), signal.SIGTERM)  # as if inside mlflow.start_run
+        time.sleep(0.05)  # the handler has run: held, not raised
+        with pytest.raises(RunInterrupted) as held:
+            arm()
+    assert held.value.signum == signal.SIGTERM
+    with _signals_raise() as arm:
+        arm()
+        with pytest.raises(RunInterrupted) as at_once:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1.0)
+    assert at_once.value.signum == signal.SIGINT
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # handlers restored
