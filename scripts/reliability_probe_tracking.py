@@ -1,6 +1,6 @@
 """Fault injection on MLflow tracking and ``taskgrasp run``; prints fault, outcome, RUNNING, lost.
 
-Every fault runs the real ``glove_summary`` experiment on a tiny synthetic glove table in a
+Every fault runs the real ``glove_summary`` experiment on a small synthetic glove table in a
 temporary folder (its own dataset store and SQLite MLflow store), never the project's stores:
 
     PYTHONPATH=$PWD .venv/bin/python scripts/reliability_probe_tracking.py
@@ -34,14 +34,15 @@ BAD_OVERRIDES = (
 
 
 class Probe:
-    """A temporary dataset store with a tiny glove table, and a SQLite MLflow store beside it."""
+    """A temporary dataset store with a small SYNTHETIC glove table (46 recordings), and a
+    SQLite MLflow store beside it."""
 
     def __init__(self, root: Path, database: Path | None = None):
-        sys.path.insert(0, str(ROOT / "tests"))
-        from conftest import make_glove_table
+        import numpy as np
 
         from taskgrasp.data.manifest import Provenance
         from taskgrasp.data.store import DatasetStore
+        from taskgrasp.recognition.glove_synth import GloveSynthConfig, generate_glove_trajectories
 
         self.root = root
         self.database = database or root / "mlflow.db"
@@ -49,7 +50,8 @@ class Probe:
         store = DatasetStore(root / "datasets")
         if not store.versions("glove_trajectories"):
             store.write(
-                "glove_trajectories", "1.0.0", make_glove_table(n_traj=12, frames=100),
+                "glove_trajectories", "1.0.0", generate_glove_trajectories(
+                    GloveSynthConfig(n_subjects=1, n_trials=1), np.random.default_rng(0)),
                 kind="glove_trajectories", provenance=Provenance("probe", "synthetic"),
             )  # fmt: skip
         self.digest = store.manifest("glove_trajectories@1.0.0").digest

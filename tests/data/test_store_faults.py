@@ -356,7 +356,8 @@ def test_sigterm_during_a_write_removes_the_staging_folder(tmp_path):
         def slow(self, *a, **k):
             entry = real(self, *a, **k)
             print("wrote", flush=True)
-            time.sleep(60)
+            for _ in range(600):  # short sleeps: a signal another thread takes is handled
+                time.sleep(0.1)
             return entry
         s.DatasetStore._write_bytes = slow
         s.DatasetStore({str(tmp_path)!r}).write(
