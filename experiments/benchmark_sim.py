@@ -8,8 +8,19 @@ each object (seeded), each moved to contact with ``approach`` before timing (app
 separately). For the Barrett and Shadow hands on three objects: candidates/s in one process,
 the share of the time spent in autograsp (the peer in the same run: the wrench-space hull of
 the same contacts), and the rate with 2 worker processes (each with its own pybullet client)
-against one. Goal (issue #4): >= 300 Barrett candidates/s per core on primitive objects.
-Timings on a shared 2-core machine are noisy.
+against one. Goal (issue #4): >= 300 Barrett candidates/s per core on primitive objects
+(issue #18: Barrett >= 350, Shadow >= 150 on primitives and >= 80 on scanned meshes).
+
+Profile (issue #18): the same poses evaluated once more in this process under
+:func:`taskgrasp.sim.profiling.profile_candidates`, which splits a candidate into pybullet
+calls, contact extraction, primitive wrenches, the wrench-space hull, metrics and the rest
+(Python), in ms per candidate and share, with the pybullet round trips per candidate (table
+``candidate_profile``; the timed passes above run unprofiled).
+
+Scanned meshes: ``benchmark.scans`` (file stems in ``benchmark.scan_folder``, real multi-part
+convex decompositions, imported with their parts as the compound collision shape) are
+benchmarked as objects ``scan_<stem>`` after the library objects; when the folder is absent
+they are skipped with one printed line. Timings on a shared 2-core machine are noisy.
 """
 
 from __future__ import annotations
@@ -17,12 +28,14 @@ from __future__ import annotations
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import hydra
 import numpy as np
 import pandas as pd
 from omegaconf import DictConfig
 
+from experiments._objects import project_path
 from experiments._tracking import tracked_run
 
 PRIMITIVES = ("sphere", "box", "cylinder", "torus", "cone")
@@ -31,15 +44,31 @@ TOTE_CANDIDATES = 40_250
 _STATE: dict = {}
 
 
+def _object(spec: str):
+    """A library object by name, or a scanned mesh by its ``.obj`` path (``scan_<stem>``)."""
+    from taskgrasp.models.objects import get_object, import_object
+
+    if spec.endswith(".obj"):
+        key = ("object", spec)
+        if key not in _STATE:
+            _STATE[key] = import_object(Path(spec), name=object_name(spec))
+        return _STATE[key]
+    return get_object(spec)
+
+
+def object_name(spec: str) -> str:
+    """The table name of an object spec: the library name, or ``scan_<stem>`` for a mesh."""
+    return f"scan_{Path(spec).stem}" if spec.endswith(".obj") else spec
+
+
 def _models(hand_name: str, obj_name: str):
     from taskgrasp.models.hands import HANDS
-    from taskgrasp.models.objects import get_object
 
     key = (hand_name, obj_name)
     if key not in _STATE:
         hand = _STATE.get(hand_name) or HANDS[hand_name]()
         _STATE[hand_name] = hand
-        _STATE[key] = (hand, get_object(obj_name))
+        _STATE[key] = (hand, _object(obj_name))
     return _STATE[key]
 
 
@@ -69,8 +98,21 @@ def _candidate_poses(hand_name, obj_name, n, rng):
     return np.array(poses), (time.perf_counter() - t0) / n
 
 
-def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> dict:
-    """Rates of one hand on one object: one process and ``workers`` processes."""
+def _profile(hand_name: str, obj_name: str, poses: np.ndarray):
+    """Signed epsilons and the :class:`CandidateProfile` of the poses, profiled, in this
+    process."""
+    from taskgrasp.sim.profiling import profile_candidates
+
+    with profile_candidates() as prof:
+        t0 = time.perf_counter()
+        eps = _evaluate(hand_name, obj_name, poses)
+        prof.add_total(time.perf_counter() - t0, len(poses))
+    return eps, prof
+
+
+def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> tuple[dict, list[dict]]:
+    """Rates of one hand on one object (one process and ``workers`` processes) and the
+    per-stage profile rows of one candidate."""
     from taskgrasp.sim import autograsp
 
     hand, obj = _models(hand_name, obj_name)
@@ -90,11 +132,14 @@ def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> dict:
     parts = list(pool.map(_evaluate, [hand_name] * workers, [obj_name] * workers, chunks))
     t_many = time.perf_counter() - t0
     eps_many = np.concatenate(parts)
+    eps_prof, prof = _profile(hand_name, obj_name, poses)
+    name = object_name(obj_name)
+    stages = [{"hand": hand_name, "object": name, **r} for r in prof.rows()]
     failures = pd.Series([r.failure or "ok" for r in results]).value_counts().to_dict()
     rate_one = len(poses) / t_one
-    return {
+    row = {
         "hand": hand_name,
-        "object": obj_name,
+        "object": name,
         "primitive": obj_name in PRIMITIVES,
         "candidates": len(poses),
         "force_closure_frac": float(np.mean(np.nan_to_num(eps, nan=-1.0) > 0)),
@@ -107,8 +152,42 @@ def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> dict:
         "rate_1proc": rate_one,
         f"rate_{workers}proc": len(poses) / t_many,
         "speedup": (len(poses) / t_many) / rate_one,
-        "identical": bool(np.array_equal(eps, eps_many, equal_nan=True)),
+        "identical": bool(
+            np.array_equal(eps, eps_many, equal_nan=True)
+            and np.array_equal(eps, eps_prof, equal_nan=True)
+        ),
+        "ms_profiled": 1e3 * prof.seconds["total"] / len(poses),
+        "pybullet_calls": prof.pybullet_calls_per_candidate(),
     }
+    return row, stages
+
+
+def object_specs(b) -> list[str]:
+    """The library objects, then the scanned meshes found (paths); prints a line for scans
+    skipped because the folder or a file is absent."""
+    specs = list(b.objects)
+    scans = list(b.get("scans") or [])
+    if not scans:
+        return specs
+    folder = project_path(b.scan_folder)
+    if not folder.is_dir():
+        print(f"scanned meshes skipped: {folder} is absent ({', '.join(scans)} not benchmarked)")
+        return specs
+    for stem in scans:
+        path = folder / f"{stem}.obj"
+        if path.is_file():
+            specs.append(str(path))
+        else:
+            print(f"scanned mesh skipped: {path} is absent")
+    return specs
+
+
+def profile_summary(stages: pd.DataFrame) -> pd.DataFrame:
+    """Per hand (mean over its objects): ms per candidate and share of every stage, wide."""
+    mean = stages.groupby(["hand", "stage"], sort=False)[["ms_per_candidate", "share"]].mean()
+    wide = mean.unstack("stage")
+    wide.columns = [f"{'ms' if a == 'ms_per_candidate' else 'share'}_{b}" for a, b in wide.columns]
+    return wide.reset_index()
 
 
 @hydra.main(config_path="../conf", config_name="experiment/benchmark_sim", version_base="1.3")
@@ -117,18 +196,25 @@ def main(cfg: DictConfig) -> None:
 
     b = cfg.benchmark
     rng = np.random.default_rng(cfg.seed)
-    rows = []
+    rows, stage_rows = [], []
     with tracked_run(cfg) as run:
         run.label_source("simulated")
+        specs = object_specs(b)
         ctx = multiprocessing.get_context("fork")
         with ProcessPoolExecutor(max_workers=b.workers, mp_context=ctx) as pool:
             for hand_name in b.hands:
                 n = int(b.candidates[hand_name]) // (10 if b.quick else 1)
-                for obj_name in b.objects:
-                    rows.append(bench_pair(hand_name, obj_name, max(n, 4), rng, pool, b.workers))
-                    print(f"{hand_name} on {obj_name}: {rows[-1]['rate_1proc']:.0f} candidates/s")
+                for spec in specs:
+                    row, stages = bench_pair(hand_name, spec, max(n, 4), rng, pool, b.workers)
+                    rows.append(row)
+                    stage_rows += stages
+                    print(f"{hand_name} on {row['object']}: {row['rate_1proc']:.0f} candidates/s")
         table = pd.DataFrame(rows)
         run.log_table(table, "candidates_per_second")
+        stages = pd.DataFrame(stage_rows)
+        run.log_table(stages, "candidate_profile")
+        summary = profile_summary(stages)
+        run.log_table(summary, "candidate_profile_by_hand")
         barrett = table[(table["hand"] == "barrett") & table["primitive"]]
         rate = float(barrett["rate_1proc"].mean())
         context = pd.DataFrame(
@@ -153,9 +239,15 @@ def main(cfg: DictConfig) -> None:
             "speedup_min": table["speedup"].min(),
             "results_identical": float(table["identical"].all()),
         }
+        for r in summary.to_dict("records"):
+            for k, v in r.items():
+                if k != "hand":
+                    metrics[f"{r['hand']}_profile_{k}"] = float(v)
         run.log_metrics(metrics)
         with pd.option_context("display.width", 250, "display.max_columns", 30):
             print(table.to_string(index=False, float_format="%.3g"))
+            print("Profile of one candidate (ms per candidate, mean over the hand's objects):")
+            print(summary.to_string(index=False, float_format="%.3g"))
         print(
             f"Barrett on primitives: {metrics['barrett_primitive_rate_per_core_min']:.0f}-"
             f"{barrett['rate_1proc'].max():.0f} candidates/s per core (goal 300); autograsp "

@@ -12,5 +12,9 @@ benchmark:
   quick: false   # true = a tenth of the candidates (a smoke run; the numbers then mean little)
   hands: [barrett, shadow]
   objects: [sphere, cylinder, mug]
+  # scanned meshes (file stems of scan_folder, relative to the project root); skipped with a
+  # printed line when the folder is absent
+  scans: [mug, mini_claw_hammer_1]
+  scan_folder: ../shared/meshes/ocrtoc
   candidates: {barrett: 600, shadow: 200}
   workers: 2

@@ -45,11 +45,18 @@ SECTIONS: tuple[Section, ...] = (
             "the hand (the rest is the wrench-space hull of the contacts, the peer in the same "
             "run). Goal: >= 300 Barrett candidates/s per core on primitive objects. The "
             "dissertation publishes no simulator timings; its tote-tool search evaluated "
-            "40,250 candidates (section 6.3.2), shown at our rate. Timings are from a shared "
-            "2-core machine and are noisy."
+            "40,250 candidates (section 6.3.2), shown at our rate. Objects scan_* are scanned "
+            "meshes (OCRTOC convex decompositions), benchmarked where ../shared/meshes is "
+            "present. The profile splits one candidate (the same poses, evaluated once more "
+            "with perf_counter accumulators) into pybullet calls, contact extraction, "
+            "primitive wrenches, the wrench-space hull, metrics and the rest (Python), with "
+            "the pybullet round trips per candidate (pybullet_calls). Timings are from a "
+            "shared 2-core machine and are noisy."
         ),
         tables=(
             ("tables/candidates_per_second.csv", "Candidates per second (simulated grasps)"),
+            ("tables/candidate_profile_by_hand.csv", "Profile of one candidate, per hand"),
+            ("tables/candidate_profile.csv", "Profile of one candidate, per hand and object"),
             ("tables/dissertation_context.csv", "The dissertation's search size at our rate"),
         ),
         metrics=(

@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 
 import mlflow
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -29,6 +30,7 @@ def test_benchmark_sim_parallel_equals_serial_and_finds_force_closure(experiment
         "benchmark.quick=true",
         "benchmark.hands=[barrett]",
         "benchmark.objects=[sphere,cylinder]",
+        "benchmark.scans=[]",
     )
     table = _table(run, "candidates_per_second")
     assert list(table["object"]) == ["sphere", "cylinder"]
@@ -36,6 +38,11 @@ def test_benchmark_sim_parallel_equals_serial_and_finds_force_closure(experiment
     assert (table.loc[table["object"] == "sphere", "force_closure_frac"] >= 0.9).all()
     assert (table["mean_contacts"] >= 3).all()
     assert run.data.tags["taskgrasp.data_source"] == "simulated"
+    stages = _table(run, "candidate_profile")
+    assert len(stages) == 2 * 6  # two objects x six stages
+    shares = stages.groupby("object")["share"].sum()
+    assert np.allclose(shares, 1.0)
+    assert (table["pybullet_calls"] >= 2).all()
 
 
 def test_grasp_renders_logs_a_force_closure_grasp_and_its_scenes(experiment):
