@@ -8,7 +8,10 @@ each object (seeded), each moved to contact with ``approach`` before timing (app
 separately). For the Barrett and Shadow hands on three objects: candidates/s in one process,
 the share of the time spent in autograsp (the peer in the same run: the wrench-space hull of
 the same contacts), and the rate with 2 worker processes (each with its own pybullet client)
-against one. Goal (issue #4): >= 300 Barrett candidates/s per core on primitive objects
+against one. ``rate_1proc_hull_always`` is the same poses with the hull built for every grasp
+(``closure_pretest=False``, the path before issue #18), the peer of the exact closure
+pre-test in the same run, with the largest epsilon difference between the two.
+Goal (issue #4): >= 300 Barrett candidates/s per core on primitive objects
 (issue #18: Barrett >= 350, Shadow >= 150 on primitives and >= 80 on scanned meshes).
 
 Profile (issue #18): the same poses evaluated once more in this process under
@@ -72,12 +75,15 @@ def _models(hand_name: str, obj_name: str):
     return _STATE[key]
 
 
-def _evaluate(hand_name: str, obj_name: str, poses: np.ndarray) -> np.ndarray:
-    """Signed epsilon (NaN for a failure) of every wrist pose; in the calling process."""
+def _evaluate(hand_name: str, obj_name: str, poses: np.ndarray, pretest: bool = True):
+    """Signed epsilon (NaN for a failure) of every wrist pose; in the calling process.
+    ``pretest=False``: the wrench-space hull for every grasp (the path before issue #18)."""
     from taskgrasp.sim import evaluate_candidate
 
     hand, obj = _models(hand_name, obj_name)
-    return np.array([evaluate_candidate(hand, obj, T)[1].epsilon for T in poses])
+    return np.array(
+        [evaluate_candidate(hand, obj, T, closure_pretest=pretest)[1].epsilon for T in poses]
+    )
 
 
 def _warm(hand_name: str, obj_name: str, pose: np.ndarray) -> int:
@@ -124,6 +130,9 @@ def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> tuple[dict, list[d
     t0 = time.perf_counter()
     eps = _evaluate(hand_name, obj_name, poses)
     t_one = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    eps_hull = _evaluate(hand_name, obj_name, poses, pretest=False)
+    t_hull = time.perf_counter() - t0
     for _ in range(workers):  # every worker loads the models before timing
         pool.submit(_warm, hand_name, obj_name, poses[0]).result()
     list(pool.map(_warm, [hand_name] * workers, [obj_name] * workers, [poses[0]] * workers))
@@ -150,6 +159,11 @@ def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> tuple[dict, list[d
         "ms_candidate": 1e3 * t_one / len(poses),
         "autograsp_share": t_auto * len(poses) / t_one,
         "rate_1proc": rate_one,
+        "rate_1proc_hull_always": len(poses) / t_hull,
+        "max_abs_diff_hull_always": float(np.nanmax(np.abs(eps - eps_hull), initial=0.0)),
+        "closure_same_hull_always": bool(
+            np.array_equal(np.nan_to_num(eps, nan=-1) > 0, np.nan_to_num(eps_hull, nan=-1) > 0)
+        ),
         f"rate_{workers}proc": len(poses) / t_many,
         "speedup": (len(poses) / t_many) / rate_one,
         "identical": bool(

@@ -706,6 +706,7 @@ def evaluate_candidate(
     mu: float = 0.9,
     m: int = 8,
     torsional_friction: float | None = None,
+    closure_pretest: bool = True,
     **kwargs,
 ) -> tuple[GraspResult, GraspQuality]:
     """wrist pose -> autograsp -> contacts -> epsilon (one planner candidate).
@@ -714,6 +715,8 @@ def evaluate_candidate(
     ``torsional_friction`` (m; soft-finger contacts, e.g. rubber jaw pads, whose two point
     contacts cannot be force closure as hard fingers) go to :func:`grasp_quality`; ``kwargs``
     go to :func:`autograsp`. A failed grasp gets ``GraspQuality(nan, reason=label)``.
+    ``closure_pretest`` is :func:`grasp_quality`'s ``pretest`` (False: the hull for every
+    grasp, the reference path).
     """
     result = autograsp(hand, obj, T_object_wrist, q_start, **kwargs)
     if result.failure is not None:
@@ -724,5 +727,6 @@ def evaluate_candidate(
         mu=mu,
         m=m,
         torsional_friction=torsional_friction,
+        pretest=closure_pretest,
     )
     return result, quality

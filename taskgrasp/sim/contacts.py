@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from taskgrasp.wrench import DegenerateGraspError, GraspWrenchSpace
+from taskgrasp.wrench import DegenerateGraspError, GraspWrenchSpace, primitive_wrenches
+from taskgrasp.wrench.gws import l1_epsilon
 
 __all__ = ["Contacts", "GraspQuality", "contacts_from_closest_points", "grasp_quality"]
 
@@ -165,21 +166,35 @@ class GraspQuality:
     reason: str | None = None
 
 
-def grasp_quality(contacts: Contacts, char_length: float, *, mu=0.9, m=8, **kwargs):
+def grasp_quality(contacts: Contacts, char_length: float, *, mu=0.9, m=8, pretest=True, **kwargs):
     """:class:`GraspQuality` of ``contacts`` (L1 epsilon; dissertation 6.4.2: mu 0.9, 8 edges).
 
     Never raises for a degenerate grasp: returns NaN with ``reason`` instead. The wrench
     module's outward-normal heuristic (``check_inward``) is off by default here: simulated
     normals are inward by construction (tested), and on a non-convex object (the far side of a
     hammer head) every inward normal may point away from the COM.
+
+    ``pretest`` (default on, L1 only) decides non-closure grasps without the 6-D hull
+    (:func:`~taskgrasp.wrench.gws.l1_epsilon`: their negative epsilon agrees with the hull's to
+    rounding, 1e-12; force-closure epsilons are the hull's bit for bit); ``pretest=False`` is
+    the hull for every grasp (the reference). ``kwargs`` go to
+    :meth:`Contacts.wrench_space`.
     """
     kwargs.setdefault("check_inward", False)
     if len(contacts) == 0:
         return GraspQuality(float("nan"), False, 0, "no_contact")
     try:
-        gws = contacts.wrench_space(char_length, mu=mu, m=m, **kwargs)
+        if pretest and kwargs.get("norm", "l1") == "l1":
+            kw = {k: v for k, v in kwargs.items() if k != "norm"}
+            w = primitive_wrenches(
+                contacts.points, contacts.normals, char_length=char_length, mu=mu, m=m, **kw
+            )
+            epsilon, closure = l1_epsilon(w, char_length=char_length)
+        else:
+            gws = contacts.wrench_space(char_length, mu=mu, m=m, **kwargs)
+            epsilon, closure = float(gws.epsilon), bool(gws.force_closure)
     except DegenerateGraspError as err:
         return GraspQuality(
             float("nan"), False, len(contacts), getattr(err, "reason", None) or "degenerate"
         )
-    return GraspQuality(float(gws.epsilon), bool(gws.force_closure), len(contacts))
+    return GraspQuality(epsilon, closure, len(contacts))

@@ -12,7 +12,8 @@ off. The stages (exclusive times, their sum is the candidate's wall time):
 - ``wrenches``: friction pyramids and primitive wrenches
   (:func:`~taskgrasp.wrench.grasp_matrix.primitive_wrenches`);
 - ``hull``: the 6-D wrench-space hull (:func:`~taskgrasp.wrench.hull.convex_hull_facets`: rank
-  test, qhull, facet deduplication);
+  test, qhull, facet deduplication) and the exact closure pre-test
+  (:func:`~taskgrasp.wrench.hull.origin_separation`);
 - ``metrics``: the rest of :func:`~taskgrasp.sim.contacts.grasp_quality` (epsilon, force
   closure, validation);
 - ``python``: everything else (the closing loop's own arithmetic, pose checks, results).
@@ -33,6 +34,7 @@ from taskgrasp.wrench import gws as _gws
 
 # the module, not the function of the same name that taskgrasp.sim re-exports
 _autograsp = importlib.import_module("taskgrasp.sim.autograsp")
+_contacts = importlib.import_module("taskgrasp.sim.contacts")
 
 __all__ = ["PYBULLET_CALLS", "STAGES", "CandidateProfile", "profile_candidates"]
 
@@ -53,7 +55,10 @@ _LIBRARY = (
     (_autograsp, "contacts_from_closest_points", "contacts"),
     (_autograsp, "grasp_quality", "quality"),
     (_gws, "primitive_wrenches", "wrenches"),
+    (_contacts, "primitive_wrenches", "wrenches"),
     (_gws, "convex_hull_facets", "hull"),
+    (_gws, "origin_separation", "hull"),
+    (_gws, "check_full_rank", "hull"),
 )
 
 

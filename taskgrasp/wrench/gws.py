@@ -40,13 +40,14 @@ from scipy.optimize import nnls
 from ._validate import float_array, positive_float, wrenches6
 from .errors import DegenerateGraspError, WrenchInputError
 from .grasp_matrix import primitive_wrenches
-from .hull import convex_hull_facets, minkowski_sum_vertices
+from .hull import check_full_rank, convex_hull_facets, minkowski_sum_vertices, origin_separation
 
 __all__ = [
     "MEMBERSHIP_RTOL",
     "ORIGIN_RTOL",
     "GraspWrenchSpace",
     "gauge_intervals",
+    "l1_epsilon",
     "min_norm_point",
 ]
 
@@ -158,22 +159,7 @@ class GraspWrenchSpace:
         DegenerateGraspError
             ``reason="too_few_contacts"`` for fewer than two contacts; see the class.
         """
-        w = np.asarray(primitive, dtype=np.float64)
-        if w.ndim != 3 or w.shape[2] != 6:
-            raise WrenchInputError(
-                f"primitive: expected shape (n_contacts, n_edges, 6); found {w.shape}."
-            )
-        if not np.all(np.isfinite(w)):
-            raise WrenchInputError("primitive: expected finite wrenches; found NaN or inf.")
-        if w.shape[0] < 2:
-            raise DegenerateGraspError(
-                f"{norm} grasp wrench space: {w.shape[0]} contact(s); one point contact spans "
-                "at most a 3-D (hard finger) or 4-D (soft finger) wrench subspace, so no "
-                "6-D GWS exists. At least 2 contacts are needed (2 soft or 3+ hard fingers "
-                "for force closure).",
-                reason="too_few_contacts",
-                rank=None,
-            )
+        w = _checked_primitive(primitive, norm)
         flat = w.reshape(-1, 6)
         if norm == "l1":
             pts = flat
@@ -348,6 +334,72 @@ class GraspWrenchSpace:
             f"n_facets={self.n_facets}, volume={self.volume:.6g}, "
             f"epsilon={self.epsilon:.6g}, force_closure={self.force_closure})"
         )
+
+
+def _checked_primitive(primitive, norm: str) -> np.ndarray:
+    """Primitive wrenches as a float (n, e, 6) array of at least two contacts, or raise."""
+    w = np.asarray(primitive, dtype=np.float64)
+    if w.ndim != 3 or w.shape[2] != 6:
+        raise WrenchInputError(
+            f"primitive: expected shape (n_contacts, n_edges, 6); found {w.shape}."
+        )
+    if not np.all(np.isfinite(w)):
+        raise WrenchInputError("primitive: expected finite wrenches; found NaN or inf.")
+    if w.shape[0] < 2:
+        raise DegenerateGraspError(
+            f"{norm} grasp wrench space: {w.shape[0]} contact(s); one point contact spans "
+            "at most a 3-D (hard finger) or 4-D (soft finger) wrench subspace, so no "
+            "6-D GWS exists. At least 2 contacts are needed (2 soft or 3+ hard fingers "
+            "for force closure).",
+            reason="too_few_contacts",
+            rank=None,
+        )
+    return w
+
+
+def l1_epsilon(primitive, *, char_length: float | None = None) -> tuple[float, bool]:
+    """Signed L1 epsilon and force closure of primitive wrenches, the hull only when needed.
+
+    Equal to ``GraspWrenchSpace.from_primitive_wrenches(primitive, norm="l1")``'s
+    ``(epsilon, force_closure)``, with the same errors, but a grasp whose origin is certainly
+    outside the L1 GWS (not force closure) skips the 6-D qhull:
+    :func:`~taskgrasp.wrench.hull.origin_separation` gives the distance ``delta`` of the origin
+    from the hull of the same points exactly (least-distance programming), and the epsilon is
+    ``-delta``. That is the same quantity the hull path computes
+    (``-||min_norm_point(facets)||``) by another exact route, so the two agree to rounding
+    (1e-12 absolute on our test grasps), not bit for bit. A force-closure grasp (or one within
+    ``SEPARATION_RTOL`` of the boundary) builds the hull as before: its epsilon is bit for bit
+    the hull's. One more difference: a non-closure grasp whose hull qhull cannot build (both
+    option sets failing, full rank) gets its separation instead of ``reason="qhull"``.
+
+    Parameters
+    ----------
+    primitive : array_like, shape (n, e, 6)
+        Primitive wrenches per contact (N per N of normal force, object frame, torque /
+        char_length).
+    char_length : float, optional
+        Recorded on the hull when one is built (m).
+
+    Returns
+    -------
+    epsilon : float
+        N per N of total normal force; negative = not force closure.
+    force_closure : bool
+
+    Raises
+    ------
+    DegenerateGraspError
+        As :meth:`GraspWrenchSpace.from_primitive_wrenches` (too few contacts, rank
+        deficient, qhull failure of a grasp that needed the hull).
+    """
+    w = _checked_primitive(primitive, "l1")
+    pts = w.reshape(-1, 6)
+    check_full_rank(pts, "l1 grasp wrench space")
+    delta = origin_separation(pts)
+    if delta is not None:
+        return -delta, False
+    gws = GraspWrenchSpace.from_primitive_wrenches(w, norm="l1", char_length=char_length)
+    return float(gws.epsilon), bool(gws.force_closure)
 
 
 def gauge_intervals(gws: GraspWrenchSpace, w: np.ndarray):

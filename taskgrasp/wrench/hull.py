@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import nnls
 from scipy.spatial import ConvexHull, QhullError
 
 from .errors import DegenerateGraspError, WrenchSpaceTooLargeError
@@ -29,11 +30,14 @@ __all__ = [
     "DEDUP_ATOL",
     "FAST_QHULL_OPTIONS",
     "RANK_RTOL",
+    "SEPARATION_RTOL",
     "HullFacets",
     "affine_rank",
+    "check_full_rank",
     "convex_hull_facets",
     "extreme_points",
     "minkowski_sum_vertices",
+    "origin_separation",
 ]
 
 #: Singular values below RANK_RTOL * (largest singular value) count as zero in rank tests.
@@ -46,6 +50,11 @@ DEDUP_ATOL = 1e-11
 
 #: qhull options tried first (None: scipy's default); scipy's default is the fallback.
 FAST_QHULL_OPTIONS: str | None = "Q0"
+
+#: :func:`origin_separation` decides "outside" only beyond ``SEPARATION_RTOL * scale`` of the
+#: hull (``scale`` = largest norm of the points); nearer the boundary it leaves the decision to
+#: the hull's own tolerances.
+SEPARATION_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -80,6 +89,76 @@ def affine_rank(points: np.ndarray, rtol: float = RANK_RTOL) -> int:
     return int(np.sum(s > rtol * s[0]))
 
 
+def check_full_rank(points: np.ndarray, what: str = "wrench points") -> int:
+    """The affine rank of ``points`` (p, d), which must be ``d`` (full-dimensional).
+
+    Raises
+    ------
+    DegenerateGraspError
+        ``reason="rank_deficient"`` when the points span fewer than ``d`` affine dimensions.
+    """
+    d = points.shape[1]
+    rank = affine_rank(points)
+    if rank < d:
+        raise DegenerateGraspError(
+            f"{what}: the {len(points)} points span {rank} of {d} affine dimensions, so their "
+            f"hull has zero {d}-D volume: e.g. two hard-finger contacts cannot resist torque "
+            "about the line through them, nor can collinear contacts; with all contact normals "
+            "parallel every unit-normal-force wrench lies in one hyperplane. Such a grasp is "
+            "not force closure. Add contacts, use soft fingers (torsional_friction), or check "
+            "the contact normals.",
+            reason="rank_deficient",
+            rank=rank,
+        )
+    return rank
+
+
+def origin_separation(points: np.ndarray, *, rtol: float = SEPARATION_RTOL) -> float | None:
+    """Distance of the origin from the convex hull of ``points`` when it is certainly outside.
+
+    Exact, without the hull: the origin is outside ``conv(P)`` iff some ``u`` has
+    ``P u >= 1`` (a separating hyperplane), and then the least-norm such ``u`` (least-distance
+    programming, solved as NNLS: Lawson & Hanson 1974, ch. 23; the same routine as
+    :func:`~taskgrasp.wrench.gws.min_norm_point`) gives the distance ``1 / ||u||`` and the
+    nearest point ``u / ||u||^2``. A (p, 7) NNLS costs ~0.1 ms where the 6-D hull of the same
+    32 points costs ~3 ms.
+
+    Parameters
+    ----------
+    points : ndarray, shape (p, d)
+        Finite points (e.g. wrenches, N).
+    rtol : float
+        The origin counts as outside only when the distance exceeds ``rtol`` times the largest
+        point norm and the separating ``u`` is verified (``min P u >= 1 - 1e-9``).
+
+    Returns
+    -------
+    float or None
+        The distance (units of the points), or ``None`` when the origin is inside, on the
+        boundary or too near it to decide here (the caller then builds the hull).
+    """
+    p, d = points.shape
+    E = np.empty((d + 1, p))
+    E[:d] = points.T
+    E[d] = 1.0
+    f = np.zeros(d + 1)
+    f[d] = 1.0
+    try:
+        w, _ = nnls(E, f, maxiter=50 * p)
+    except RuntimeError:  # iteration limit: undecided here
+        return None
+    r = E @ w - f
+    if not r[d] < 0.0:  # r = 0 (E w = f): the origin is a convex combination of the points
+        return None
+    u = -r[:d] / r[d]
+    norm = float(np.linalg.norm(u))
+    scale = float(np.sqrt(np.max(np.einsum("ij,ij->i", points, points))))
+    if not (np.isfinite(norm) and norm > 0.0) or float(np.min(points @ u)) < 1.0 - 1e-9:
+        return None
+    distance = 1.0 / norm
+    return distance if distance > rtol * scale else None
+
+
 def convex_hull_facets(points: np.ndarray, *, what: str = "wrench points") -> HullFacets:
     """Facets of the convex hull of full-dimensional points.
 
@@ -100,19 +179,8 @@ def convex_hull_facets(points: np.ndarray, *, what: str = "wrench points") -> Hu
         ``reason="rank_deficient"`` when the points span fewer than ``d`` affine dimensions
         (zero-volume hull); ``reason="qhull"`` when qhull fails otherwise.
     """
+    rank = check_full_rank(points, what)
     d = points.shape[1]
-    rank = affine_rank(points)
-    if rank < d:
-        raise DegenerateGraspError(
-            f"{what}: the {len(points)} points span {rank} of {d} affine dimensions, so their "
-            f"hull has zero {d}-D volume: e.g. two hard-finger contacts cannot resist torque "
-            "about the line through them, nor can collinear contacts; with all contact normals "
-            "parallel every unit-normal-force wrench lies in one hyperplane. Such a grasp is "
-            "not force closure. Add contacts, use soft fingers (torsional_friction), or check "
-            "the contact normals.",
-            reason="rank_deficient",
-            rank=rank,
-        )
     try:
         hull = _qhull(points)
     except QhullError as exc:
