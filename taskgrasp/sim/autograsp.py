@@ -1,9 +1,9 @@
 """GraspIt!-style autograsp: place the wrist, reject initial collision, close the fingers.
 
 The closing loop is kinematic (as GraspIt!'s ``autoGrasp``): links are placed with
-``resetJointState`` and the gap to the object is measured with ``getClosestPoints``; there is
-no dynamics simulation and the object does not move (dissertation 6.4.2 notes this static-object
-assumption of simulators).
+``resetJointStatesMultiDof`` (a chain's free joints in one call) and the gap to the object is
+measured with ``getClosestPoints``; there is no dynamics simulation and the object does not
+move (dissertation 6.4.2 notes this static-object assumption of simulators).
 
 Closing ("in the hand's own way", :data:`CLOSERS`)
 -------------------------------------------------
@@ -364,15 +364,31 @@ class _Closing:
         self.link_ids = [self.lh.link_index[n] for n in self.ch.links]
         self.free = [True] * len(self.joints)
         self.moving = list(range(len(self.ch.links)))
+        self._speeds: dict = {}  # link -> speed bound at the current free joints
+
+    def speed(self, i: int) -> float:
+        """Bound of the speed of chain link ``i``'s points per unit ``s`` (m): the sum of
+        ``radius * rate`` over the free joints (cached until a joint stops)."""
+        v = self._speeds.get(i)
+        if v is None:
+            ch = self.ch
+            v = sum(ch.radius[i][k] * ch.rates[k] for k in range(len(self.joints)) if self.free[k])
+            self._speeds[i] = v
+        return v
 
     def place(self, s: float) -> None:
-        """Move the chain's free joints to its path at ``s``."""
+        """Move the chain's free joints to its path at ``s`` (one pybullet call for all)."""
         target = self.ch.path(s, self.q0)
-        rjs, body, cid = self.pb.resetJointState, self.lh.body, self.lh.cid
+        pb_joints, values = [], []
         for k, j in enumerate(self.joints):
             if self.free[k]:
                 self.q[j] = target[k]
-                rjs(body, self.pb_joints[k], float(target[k]), physicsClientId=cid)
+                pb_joints.append(self.pb_joints[k])
+                values.append([float(target[k])])
+        if pb_joints:
+            self.pb.resetJointStatesMultiDof(
+                self.lh.body, pb_joints, values, physicsClientId=self.lh.cid
+            )
 
     def object_gaps(self) -> list:
         """Gap (m) of each moving link to the object (``query`` when farther)."""
@@ -444,6 +460,7 @@ class _Closing:
                 last = max(touching)  # the most distal touching link
                 for k in range(ch.link_joint[last] + 1):
                     self.free[k] = False
+                self._speeds.clear()
                 hit_self = blocked[moving.index(last)] and gaps[moving.index(last)] > tol
                 self.moving = [i for i in moving if i > last and self.free[ch.link_joint[i]]]
                 if not self.moving:
@@ -457,10 +474,7 @@ class _Closing:
                 room = g - half_tol
                 if self_gaps:  # conservative on the hand too, but at least SELF_STEP of motion
                     room = min(room, max(self_gaps[n] - half_tol, SELF_STEP))
-                v = sum(
-                    ch.radius[i][k] * ch.rates[k] for k in range(len(self.joints)) if self.free[k]
-                )
-                ds = min(ds, room / max(v, 1e-12))
+                ds = min(ds, room / max(self.speed(i), 1e-12))
             s_prev = s
             s = min(1.0, s + max(ds, 1e-6))
         return "max_steps", steps, breakaway

@@ -1,9 +1,10 @@
 """One pybullet DIRECT client per process, with hands and objects loaded once and cached.
 
 The simulator is kinematic: bodies are placed with ``resetBasePositionAndOrientation`` and
-``resetJointState`` and queried with ``getClosestPoints``; ``stepSimulation`` is never called
-(GraspIt!'s autograsp is a kinematic closing loop too). The object sits at the world origin
-with identity orientation, so **world coordinates are object-frame coordinates**.
+``resetJointStatesMultiDof`` (all joints in one call) and queried with ``getClosestPoints``;
+``stepSimulation`` is never called (GraspIt!'s autograsp is a kinematic closing loop too).
+The object sits at the world origin with identity orientation, so **world coordinates are
+object-frame coordinates**.
 
 - Hands: :func:`~taskgrasp.models.hands.hand_urdf` written to a cache folder and loaded with a
   fixed base. pybullet's base position is the base link's *inertial* frame, so
@@ -103,12 +104,16 @@ class LoadedHand:
         pb.resetBasePositionAndOrientation(self.body, T[:3, 3], quat, physicsClientId=self.cid)
 
     def set_q(self, q, joints=None) -> None:
-        """Set movable joints (all, or the indices ``joints`` of ``q``) with resetJointState."""
-        pb = _pb()
+        """Set movable joints (all, or the indices ``joints`` of ``q``; rad or m) in one
+        pybullet call (``resetJointStatesMultiDof``: the same placement as one
+        ``resetJointState`` per joint, tested equal)."""
         idx = self._q_index
         sel = range(len(idx)) if joints is None else joints
-        for i in sel:
-            pb.resetJointState(self.body, int(idx[i]), float(q[i]), physicsClientId=self.cid)
+        pb_joints = [int(idx[i]) for i in sel]
+        if pb_joints:
+            _pb().resetJointStatesMultiDof(
+                self.body, pb_joints, [[float(q[i])] for i in sel], physicsClientId=self.cid
+            )
 
     def gap(self, body: int, query: float, link: str | None = None) -> float:
         """Smallest signed distance (m; negative = overlap) from the hand, or its link
