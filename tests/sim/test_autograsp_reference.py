@@ -23,7 +23,7 @@ FIXTURE = Path(__file__).with_name("autograsp_reference.npz")
 CASES = (
     ("barrett", False, 70),
     ("shadow", False, 50),
-    ("shadow", True, 12),
+    ("shadow", True, 30),
     ("parallel_jaw", False, 70),
 )
 OBJECTS = ("sphere", "cylinder", "mug")
@@ -94,7 +94,7 @@ def test_autograsp_equals_the_frozen_reference(hands, objects, reference, case):
     hand, ref = hands[hand_name], {}
     prefix = f"{_case(hand_name, sc)}/"
     ref = {k[len(prefix) :]: v for k, v in reference.items() if k.startswith(prefix)}
-    assert len(ref["T"]) >= (30 if sc else 140)
+    assert len(ref["T"]) >= (60 if sc else 140)
     ends = np.cumsum(ref["n_contacts"])
     for i, (obj_name, T) in enumerate(zip(ref["object"], ref["T"], strict=True)):
         got = _record(autograsp(hand, objects[str(obj_name)], T, self_collision=sc))
