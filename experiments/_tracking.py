@@ -16,6 +16,11 @@
 - A SQLite store is created under a file lock (``<db>.lock``) in a temporary file renamed into
   place, so concurrent first runs and a full disk never leave it half-migrated.
 - Overrides are checked before any data loading (:func:`validate_config`): one line, exit 2.
+- Every run is tagged with its profile (``taskgrasp.profile``: ``full``, or ``quick`` for the
+  smoke profile, whose local store is ``mlruns/quick/mlflow.db``) and its fingerprint
+  (``taskgrasp.fingerprint``, :mod:`experiments._fingerprint`). With ``skip_unchanged=true`` a
+  single run is skipped when the run the report shows (:func:`newest_finished_run`) has the
+  fingerprint this run would have.
 """
 
 from __future__ import annotations
@@ -45,6 +50,7 @@ from hydra.experimental.callback import Callback
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
+from experiments import _fingerprint
 from taskgrasp import paths
 from taskgrasp.data.errors import DatasetError
 from taskgrasp.data.refs import Version, check_name
@@ -55,19 +61,69 @@ LAUNCHER_ENV = "TASKGRASP_SWEEP_LAUNCHER"  # host:pid:start of the launcher
 _MAX_PARAM_VALUE = 6000  # MLflow's limit on a param value
 
 
-def local_store() -> Path:
-    """The project's MLflow folder ``<project>/mlruns``."""
-    return paths.project_root() / "mlruns"
+FULL, QUICK = "full", "quick"  # profiles (conf/profile/): the real runs and the smoke runs
+PROFILE_TAG = "taskgrasp.profile"
 
 
-def tracking_uri(configured: str | None = None) -> str:
-    """Resolve the tracking URI: config, then ``$MLFLOW_TRACKING_URI``, then local SQLite."""
+def local_store(profile: str = FULL) -> Path:
+    """The project's MLflow folder: ``<project>/mlruns``, ``<project>/mlruns/<profile>`` else."""
+    root = paths.project_root() / "mlruns"
+    return root if profile == FULL else root / profile
+
+
+def tracking_uri(configured: str | None = None, profile: str = FULL) -> str:
+    """Resolve the tracking URI: config, then ``$MLFLOW_TRACKING_URI``, then local SQLite.
+
+    The local store of the ``quick`` profile is ``mlruns/quick/mlflow.db``, so smoke runs never
+    share the real runs' store unless a store is named explicitly (they are tagged
+    ``taskgrasp.profile=quick`` there, and the report leaves them out).
+    """
     if configured:
         return configured
     if os.environ.get("MLFLOW_TRACKING_URI"):
         return os.environ["MLFLOW_TRACKING_URI"]
-    local_store().mkdir(parents=True, exist_ok=True)
-    return f"sqlite:///{local_store() / 'mlflow.db'}"
+    local_store(profile).mkdir(parents=True, exist_ok=True)
+    return f"sqlite:///{local_store(profile) / 'mlflow.db'}"
+
+
+def run_profile(run) -> str:
+    """The profile of an MLflow run (runs made before profiles existed are ``full``)."""
+    return run.data.tags.get(PROFILE_TAG, FULL)
+
+
+def config_profile(cfg: DictConfig) -> str:
+    """The profile a config selects (``profile=quick``), ``full`` by default."""
+    return str(OmegaConf.select(cfg, "profile.name", default=FULL))
+
+
+def newest_finished_run(experiment: str, profile: str = FULL, client=None):
+    """The newest FINISHED run of ``experiment`` and ``profile`` that is not a sweep's parent.
+
+    This is the run the report shows for the experiment (and the one a skipped run reuses).
+
+    Returns
+    -------
+    mlflow.entities.Run or None
+    """
+    client = client or mlflow.MlflowClient()
+    found = client.get_experiment_by_name(experiment)
+    if found is None:
+        return None
+    token = None
+    while True:
+        page = client.search_runs(
+            [found.experiment_id],
+            filter_string="attributes.status = 'FINISHED' and tags.`taskgrasp.sweep` != 'parent'",
+            order_by=["attributes.start_time DESC"],
+            max_results=200,
+            page_token=token,
+        )
+        for run in page:
+            if run_profile(run) == profile:
+                return run
+        token = page.token
+        if not token:
+            return None
 
 
 def experiment_id(name: str) -> str:
@@ -199,10 +255,10 @@ def prepare_store(uri: str) -> str:
     return uri
 
 
-def _connect(configured: str | None) -> None:
+def _connect(configured: str | None, profile: str = FULL) -> None:
     """Point MLflow at the tracking store (created if new) or exit with one line."""
     try:
-        mlflow.set_tracking_uri(prepare_store(tracking_uri(configured)))
+        mlflow.set_tracking_uri(prepare_store(tracking_uri(configured, profile)))
     except TrackingStoreError as err:
         print(f"taskgrasp: error: {err}", file=sys.stderr)
         raise SystemExit(1) from None
@@ -498,7 +554,8 @@ class MlflowSweepCallback(Callback):
         self._parent: str | None = None
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        _connect(config.tracking.uri)
+        profile = config_profile(config)
+        _connect(config.tracking.uri, profile)
         reap_runs()
         overrides = list(config.hydra.overrides.task)
         client = mlflow.MlflowClient()
@@ -508,6 +565,7 @@ class MlflowSweepCallback(Callback):
             tags={
                 "taskgrasp.experiment": config.experiment.name,
                 "taskgrasp.sweep": "parent",
+                PROFILE_TAG: profile,
                 "taskgrasp.code_commit": paths.code_commit(),
                 **owner_tags(),
             },
@@ -588,6 +646,7 @@ class TrackedRun:
         self.run = run
         self.run_id = run.info.run_id
         self._sources: set[str] = set()
+        self.datasets_read: dict[str, str] = {}  # name@version -> content digest
 
     def use_dataset(self, store, dataset_cfg, context: str = "training"):
         """Resolve ``dataset_cfg.name@version`` in ``store``, log it as a run input, tag it.
@@ -614,6 +673,7 @@ class TrackedRun:
             }
         )
         self.label_source(manifest.provenance.source)
+        self.datasets_read[manifest.ref] = manifest.digest
         return manifest
 
     def label_source(self, source: str) -> None:
@@ -653,6 +713,95 @@ class TrackedRun:
         mlflow.log_text(text, name)
 
 
+# -- fingerprints and reuse ------------------------------------------------------------------
+
+FINGERPRINT_TAG = "taskgrasp.fingerprint"
+#: ``taskgrasp.fingerprint.<part>`` holds each part; ``...datasets_read`` the refs a run read.
+PART_TAG = "taskgrasp.fingerprint.{}"
+READ_TAG = "taskgrasp.fingerprint.datasets_read"
+
+
+def _dataset_digests(refs, store=None) -> dict[str, str]:
+    """``{ref: content digest}`` in the current dataset store (``absent`` when not there)."""
+    from taskgrasp.data.store import DatasetStore
+
+    store = store or DatasetStore(paths.datasets_root())
+    digests = {}
+    for ref in refs:
+        try:
+            digests[ref] = store.manifest(ref).digest
+        except (DatasetError, OSError, ValueError):
+            digests[ref] = "absent"
+    return digests
+
+
+def input_parts(resolved: dict[str, Any]) -> dict[str, str]:
+    """The fingerprint parts known before a run: config, code, packages and named files."""
+    return {
+        "config": _fingerprint.config_part(resolved),
+        "code": _fingerprint.code_part(),
+        "packages": _fingerprint.packages_part(),
+        "files": _fingerprint.files_part(resolved),
+    }
+
+
+def run_fingerprint(parts: dict[str, str], datasets_read, store=None) -> tuple[str | None, str]:
+    """The full fingerprint of ``parts`` and the datasets (read ones + default recipes).
+
+    Returns
+    -------
+    (fingerprint or None, datasets part)
+    """
+    refs = sorted(set(datasets_read) | set(_fingerprint.recipe_refs()))
+    datasets = _fingerprint.datasets_part(_dataset_digests(refs, store))
+    return _fingerprint.combine({**parts, "datasets": datasets}), datasets
+
+
+def reusable_run(experiment: str, profile: str, parts: dict[str, str], store=None):
+    """The run the report shows for ``experiment`` if this run's fingerprint equals its own.
+
+    The datasets part is recomputed from the refs that run read (``taskgrasp.fingerprint.
+    datasets_read``) and the default recipes, with the digests of the current store.
+
+    Returns
+    -------
+    (mlflow.entities.Run or None, str)
+        The run to reuse (None: run again) and a reason, e.g. ``"its code changed"``.
+    """
+    run = newest_finished_run(experiment, profile)
+    if run is None:
+        return None, f"no finished {profile} run yet"
+    tags, short = run.data.tags, run.info.run_id[:12]
+    if FINGERPRINT_TAG not in tags:
+        return None, f"the newest run {short} has no fingerprint"
+    changed = [n for n, v in parts.items() if tags.get(PART_TAG.format(n)) != v]
+    if "unhashable" in parts.values():
+        return None, "a folder it names is too large to fingerprint"
+    read = [r for r in tags.get(READ_TAG, "").split(",") if r]
+    fingerprint, datasets = run_fingerprint(parts, read, store)
+    if tags.get(PART_TAG.format("datasets")) != datasets:
+        changed.append("datasets")
+    if changed or fingerprint != tags[FINGERPRINT_TAG]:
+        what = " and ".join(changed) or "fingerprint"
+        return None, f"its {what} changed since the newest run {short}"
+    return run, "unchanged"
+
+
+def _skip_if_unchanged(cfg: DictConfig, parts: dict[str, str]) -> None:
+    """With ``skip_unchanged=true``: exit 0 with one line when the newest run can be reused."""
+    name, profile = cfg.experiment.name, config_profile(cfg)
+    run, reason = reusable_run(name, profile, parts)
+    if run is None:
+        print(f"taskgrasp: {name}: running ({reason})")
+        return
+    finished = time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime(run.info.end_time / 1000))
+    print(
+        f"taskgrasp: {name} unchanged: reused run {run.info.run_id} (finished {finished}, "
+        f"fingerprint {run.data.tags[FINGERPRINT_TAG][:12]}); no new run"
+    )
+    raise SystemExit(0)
+
+
 def _parent_run_id(hydra_cfg) -> str | None:
     if os.environ.get(PARENT_RUN_ENV):
         return os.environ[PARENT_RUN_ENV]
@@ -667,7 +816,9 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
     Before the run: the config is validated (a bad override exits 2 with one line, no run made),
     the store is prepared and runs left RUNNING by dead processes of this host are reaped. In
     the run: SIGTERM/SIGINT end it KILLED (exit 128 + signal); in a sweep's worker, the death of
-    the launcher does too.
+    the launcher does too. The run is tagged with its profile and fingerprint parts, and on
+    success with its full fingerprint. With ``skip_unchanged=true`` (single runs) nothing runs
+    when :func:`reusable_run` finds the newest run reusable: one line naming it, exit 0.
     """
     resolved = _job_config(cfg)
     try:
@@ -675,17 +826,27 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
     except ConfigError as err:
         print(f"taskgrasp: error: {err}", file=sys.stderr)
         raise SystemExit(2) from None
-    _connect(cfg.tracking.uri)
+    profile = config_profile(cfg)
+    _connect(cfg.tracking.uri, profile)
     reap_runs()
     name = cfg.experiment.name
     hydra_cfg = HydraConfig.get()
     overrides = list(hydra_cfg.overrides.task)
-    parent = _parent_run_id(hydra_cfg) if hydra_cfg.mode == RunMode.MULTIRUN else None
+    multirun = hydra_cfg.mode == RunMode.MULTIRUN
+    parts = input_parts(resolved)
+    if OmegaConf.select(cfg, "skip_unchanged", default=False):
+        if multirun:
+            print(f"taskgrasp: {name}: skip_unchanged applies to single runs; running the job")
+        else:
+            _skip_if_unchanged(cfg, parts)
+    parent = _parent_run_id(hydra_cfg) if multirun else None
     tags = {
         "taskgrasp.experiment": name,
         "taskgrasp.code_commit": paths.code_commit(),
         "taskgrasp.overrides": " ".join(overrides)[:5000],
         "taskgrasp.sweep": "child" if parent else "single",
+        PROFILE_TAG: profile,
+        **{PART_TAG.format(n): v for n, v in parts.items()},
         **owner_tags(),
     }
     if parent:
@@ -707,7 +868,16 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
                 path = Path(tmp) / "config.yaml"
                 path.write_text(OmegaConf.to_yaml(cfg, resolve=True))
                 mlflow.log_artifact(str(path), "config")
-            yield TrackedRun(run)
+            tracked = TrackedRun(run)
+            yield tracked
+            fingerprint, datasets = run_fingerprint(parts, tracked.datasets_read)
+            mlflow.set_tags(
+                {
+                    READ_TAG: ",".join(sorted(tracked.datasets_read))[:5000],
+                    PART_TAG.format("datasets"): datasets,
+                    FINGERPRINT_TAG: fingerprint or "none",
+                }
+            )
         except DatasetError as err:  # a user mistake: one line, not a traceback
             mlflow.set_tag("taskgrasp.error", str(err)[:5000])
             raise SystemExit(f"taskgrasp: error: {err}") from None

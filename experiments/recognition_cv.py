@@ -29,7 +29,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
-from experiments._tracking import tracked_run
+from experiments._tracking import FULL, config_profile, run_profile, tracked_run
 from taskgrasp import paths
 from taskgrasp.data.glove_layout import GLOVE_KINDS
 from taskgrasp.data.store import DatasetStore
@@ -240,11 +240,14 @@ def _history_key(run) -> tuple[str, str]:
     return dataset, params.get("recognition.protocols", "")
 
 
-def history_table(run_id: str, experiment: str, current: pd.DataFrame, key) -> pd.DataFrame:
+def history_table(
+    run_id: str, experiment: str, current: pd.DataFrame, key, profile: str = FULL
+) -> pd.DataFrame:
     """Table 2 rows of the newest finished run per (dataset, protocol set), this run first.
 
-    Earlier runs are read from the tracking store (their ``tables/recognition_table.csv``);
-    a run without that table is skipped.
+    Earlier runs of the same profile are read from the tracking store (their
+    ``tables/recognition_table.csv``): a real run never lists a quick run. A run without that
+    table is skipped.
     """
     frames = [current.assign(run=run_id[:12], protocol_set=key[1])]
     seen = {key}
@@ -257,7 +260,7 @@ def history_table(run_id: str, experiment: str, current: pd.DataFrame, key) -> p
     )
     for run in runs:
         run_key = _history_key(run)
-        if run_key in seen:
+        if run_key in seen or run_profile(run) != profile:
             continue
         try:
             text = mlflow.artifacts.load_text(
@@ -443,7 +446,9 @@ def main(cfg: DictConfig) -> None:
             print(t2.to_string(index=False))
             if cfg.report.history:
                 key = (manifest.ref, json.dumps(list(rec.protocols)))
-                history = history_table(run.run_id, cfg.experiment.name, t2, key)
+                history = history_table(
+                    run.run_id, cfg.experiment.name, t2, key, config_profile(cfg)
+                )
                 run.log_table(history, "recognition_history")
             _figures(cfg, run, results, context, tset)
 

@@ -1,8 +1,12 @@
 """Build the report from MLflow runs: Markdown + self-contained HTML under ``reports/out/``.
 
-    python -m reports.build [--out reports/out] [--tracking-uri URI]
+    python -m reports.build [--out reports/out] [--tracking-uri URI] [--profile quick]
 
-The report only reads runs (tags, metrics, CSV tables and PNG figures they logged).
+The report only reads runs (tags, metrics, CSV tables and PNG figures they logged): per
+experiment the newest finished run of the profile (``full`` by default; runs tagged
+``taskgrasp.profile=quick`` are never shown there). ``--profile quick`` reports the smoke runs
+of ``make reproduce-quick`` from their store (``mlruns/quick/mlflow.db``) to ``reports/out/quick``,
+under a banner saying their numbers are not results.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ import pandas as pd
 from mlflow.exceptions import MlflowException
 from tabulate import tabulate
 
-from experiments._tracking import tracking_uri
+from experiments._tracking import FULL, newest_finished_run, tracking_uri
 from reports.sections import Section, all_sections
 
 SOURCE_NOTES = {
@@ -43,20 +47,17 @@ class RenderedSection:
     metrics: list[tuple[str, float]]
 
 
-def newest_run(experiment: str) -> dict | None:
-    """The newest finished, non-parent run of ``experiment`` as a dict, or None."""
-    if mlflow.get_experiment_by_name(experiment) is None:
+QUICK_BANNER = (
+    "QUICK SMOKE RUNS (profile=quick): every experiment ran with small inputs to check that it "
+    "runs; these numbers are not results. The report of the real runs: python -m reports.build."
+)
+
+
+def newest_run(experiment: str, profile: str = FULL) -> dict | None:
+    """The newest finished, non-parent run of ``experiment`` and ``profile`` as a dict, or None."""
+    run = newest_finished_run(experiment, profile)
+    if run is None:
         return None
-    runs = mlflow.search_runs(
-        experiment_names=[experiment],
-        filter_string="attributes.status = 'FINISHED' and tags.`taskgrasp.sweep` != 'parent'",
-        order_by=["attributes.start_time DESC"],
-        max_results=1,
-        output_format="list",
-    )
-    if not runs:
-        return None
-    run = runs[0]
     return {
         "run_id": run.info.run_id,
         "start": dt.datetime.fromtimestamp(run.info.start_time / 1000, dt.UTC),
@@ -65,9 +66,9 @@ def newest_run(experiment: str) -> dict | None:
     }
 
 
-def collect(section: Section, workdir: Path) -> RenderedSection:
-    """Fetch the artifacts one section shows from its newest run."""
-    run = newest_run(section.experiment)
+def collect(section: Section, workdir: Path, profile: str = FULL) -> RenderedSection:
+    """Fetch the artifacts one section shows from its newest run of ``profile``."""
+    run = newest_run(section.experiment, profile)
     tables, figures, metrics = [], [], []
     if run is not None:
         for artifact, caption, *split in section.tables:
@@ -203,18 +204,19 @@ def render_html(sections: list[RenderedSection], header: list[str]) -> str:
     )
 
 
-def build_report(out: Path, uri: str | None = None) -> tuple[Path, Path]:
-    """Write ``report.md`` and ``report.html`` into ``out``; return their paths."""
+def build_report(out: Path, uri: str | None = None, profile: str = FULL) -> tuple[Path, Path]:
+    """Write ``report.md`` and ``report.html`` of the ``profile`` runs into ``out``."""
     os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")
-    mlflow.set_tracking_uri(tracking_uri(uri))
+    mlflow.set_tracking_uri(tracking_uri(uri, profile))
     out.mkdir(parents=True, exist_ok=True)
     header = [
+        *([] if profile == FULL else [QUICK_BANNER]),
         f"Built {dt.datetime.now(dt.UTC):%Y-%m-%d %H:%M} UTC from the MLflow store "
         f"{mlflow.get_tracking_uri()}. Every number below was logged by an experiment run; "
-        "the report computes nothing."
+        "the report computes nothing.",
     ]
     with tempfile.TemporaryDirectory() as tmp:
-        sections = [collect(section, Path(tmp)) for section in all_sections()]
+        sections = [collect(section, Path(tmp), profile) for section in all_sections()]
         markdown = render_markdown(sections, out, header)
         page = render_html(sections, header)
     md_path, html_path = out / "report.md", out / "report.html"
@@ -225,10 +227,13 @@ def build_report(out: Path, uri: str | None = None) -> tuple[Path, Path]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m reports.build", description=__doc__)
-    parser.add_argument("--out", default=str(Path(__file__).parent / "out"))
+    parser.add_argument("--out", help="folder (default reports/out, reports/out/<profile>)")
     parser.add_argument("--tracking-uri", default=None)
+    parser.add_argument("--profile", choices=[FULL, "quick"], default=FULL)
     args = parser.parse_args(argv)
-    md_path, html_path = build_report(Path(args.out), args.tracking_uri)
+    out = Path(__file__).parent / "out"
+    out = Path(args.out) if args.out else out if args.profile == FULL else out / args.profile
+    md_path, html_path = build_report(out, args.tracking_uri, args.profile)
     print(f"report: {md_path} and {html_path}")
     return 0
 

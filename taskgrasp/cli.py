@@ -498,13 +498,23 @@ def experiment_names() -> list[str]:
     return sorted(p.stem for p in folder.glob("*.py") if not p.stem.startswith("_"))
 
 
+#: ``taskgrasp run NAME --skip-unchanged``: no run when the newest finished run of the
+#: experiment has the fingerprint this one would have (config ``skip_unchanged=true``).
+SKIP_UNCHANGED = "--skip-unchanged"
+
+
 def cmd_run(args) -> int:
     names = experiment_names()
     if args.experiment not in names:
         raise UsageError(
             f"no experiment {args.experiment!r}; experiments: {', '.join(names) or 'none'}"
         )
-    command = [sys.executable, "-m", f"experiments.{args.experiment}", *args.overrides]
+    overrides = [o for o in args.overrides if o != SKIP_UNCHANGED]
+    if args.skip_unchanged or len(overrides) < len(args.overrides):
+        if {"--multirun", "-m"} & set(overrides):
+            raise UsageError(f"{SKIP_UNCHANGED} applies to single runs; drop it or --multirun")
+        overrides.append("skip_unchanged=true")
+    command = [sys.executable, "-m", f"experiments.{args.experiment}", *overrides]
     child = subprocess.Popen(command, cwd=paths.project_root())
     # SIGTERM/SIGINT/SIGHUP go on to the experiment, which ends its run KILLED: no orphan
     forwarded = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
@@ -753,11 +763,14 @@ def build_parser() -> argparse.ArgumentParser:
     add_grasps_parser(commands)
 
     run = commands.add_parser("run", help="run experiments/<EXPERIMENT>.py with Hydra overrides")
+    run.add_argument(SKIP_UNCHANGED, action="store_true", help=argparse.SUPPRESS)  # or after
     run.add_argument("experiment")
     run.add_argument(
         "overrides",
         nargs=argparse.REMAINDER,
-        help="Hydra overrides, e.g. seed=3, or --multirun seed=1,2,3,4",
+        help="Hydra overrides, e.g. seed=3 or profile=quick, or --multirun seed=1,2,3,4; "
+        f"{SKIP_UNCHANGED}: reuse the newest finished run when its fingerprint (config, code, "
+        "package versions, named files, dataset digests) is unchanged",
     )
     run.set_defaults(func=cmd_run)
     return parser
