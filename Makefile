@@ -8,7 +8,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 MLFLOW_DB := $(CURDIR)/mlruns/mlflow.db
 
-.PHONY: venv test reproduce report ui lint lock clean-outputs
+.PHONY: venv test reproduce reproduce-quick report ui lint lock clean-outputs
 
 $(STAMP): pyproject.toml requirements.lock
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "taskgrasp needs Python >= 3.11, found " + sys.version' 
@@ -25,33 +25,37 @@ test: $(STAMP)
 	$(BIN)/lint-imports
 	$(BIN)/python -m pytest
 
+# The experiments of the main job, in order (make reproduce and make reproduce-quick run them all).
+MAIN_JOB := glove_summary benchmark_datasets coverage_curves benchmark_wrench motion_effort \
+	benchmark_kinematics object_library grasp_renders benchmark_sim task_models \
+	twc_recorded_comparison force_motion_lfd recognition_cv benchmark_recognition \
+	benchmark_planner planner_comparison task_vs_epsilon cone_discretisation uncertainty \
+	task_execution lift_success benchmark_objects
+DEFAULT_DATASETS := glove_trajectories object_set thumb_placements twc tms
+# SKIP_UNCHANGED=1: an experiment whose newest finished run has the same fingerprint (config,
+# code, package versions, named files, dataset digests) is not run again (one line names it).
+RUN_FLAGS := $(if $(filter-out 0,$(SKIP_UNCHANGED)),--skip-unchanged)
+
 # The main job on the embedded defaults: build the default datasets (or verify them when
 # they exist), run the default experiments, then rebuild the report from the MLflow runs.
 reproduce: $(STAMP)
-	$(BIN)/taskgrasp datasets build glove_trajectories object_set thumb_placements twc tms --exist-ok
-	$(BIN)/taskgrasp run glove_summary
-	$(BIN)/taskgrasp run benchmark_datasets
-	$(BIN)/taskgrasp run coverage_curves
-	$(BIN)/taskgrasp run benchmark_wrench
-	$(BIN)/taskgrasp run motion_effort
-	$(BIN)/taskgrasp run benchmark_kinematics
-	$(BIN)/taskgrasp run object_library
-	$(BIN)/taskgrasp run grasp_renders
-	$(BIN)/taskgrasp run benchmark_sim
-	$(BIN)/taskgrasp run task_models
-	$(BIN)/taskgrasp run twc_recorded_comparison
-	$(BIN)/taskgrasp run force_motion_lfd
-	$(BIN)/taskgrasp run recognition_cv
-	$(BIN)/taskgrasp run benchmark_recognition
-	$(BIN)/taskgrasp run benchmark_planner
-	$(BIN)/taskgrasp run planner_comparison
-	$(BIN)/taskgrasp run task_vs_epsilon
-	$(BIN)/taskgrasp run cone_discretisation
-	$(BIN)/taskgrasp run uncertainty
-	$(BIN)/taskgrasp run task_execution
-	$(BIN)/taskgrasp run lift_success
-	$(BIN)/taskgrasp run benchmark_objects
+	$(BIN)/taskgrasp datasets build $(DEFAULT_DATASETS) --exist-ok
+	@set -e; for name in $(MAIN_JOB); do \
+		echo "$(BIN)/taskgrasp run $$name $(RUN_FLAGS)"; \
+		$(BIN)/taskgrasp run $$name $(RUN_FLAGS); \
+	done
 	$(BIN)/python -m reports.build
+
+# A smoke run of every experiment of the main job with small inputs (profile=quick: fewer
+# seeds, trials, candidates, folds, objects). Its runs go to mlruns/quick/mlflow.db tagged
+# taskgrasp.profile=quick, its report to reports/out/quick/; the main report never shows them.
+reproduce-quick: $(STAMP)
+	$(BIN)/taskgrasp datasets build $(DEFAULT_DATASETS) --exist-ok
+	@set -e; for name in $(MAIN_JOB); do \
+		echo "$(BIN)/taskgrasp run $$name profile=quick $(RUN_FLAGS)"; \
+		$(BIN)/taskgrasp run $$name $(RUN_FLAGS) profile=quick; \
+	done
+	$(BIN)/python -m reports.build --profile quick
 
 report: $(STAMP)
 	$(BIN)/python -m reports.build

@@ -564,7 +564,11 @@ def main(cfg: DictConfig) -> None:
             tables[k] = store.load(
                 run.use_dataset(store, OmegaConf.create({"name": name, "version": version})).ref
             )
-        tasks = list(cfg.tasks)
+        unknown = sorted(set(cfg.run_tasks or []) - set(cfg.tasks))
+        if unknown:
+            raise SystemExit(f"taskgrasp: error: run_tasks {unknown} have no entry in tasks; "
+                             f"tasks: {', '.join(cfg.tasks)}")  # fmt: skip
+        tasks = list(cfg.run_tasks or cfg.tasks)
         tools = {task: load_task(task).tool for task in tasks}
         dists = {task: _disturbances(tables["twc"], tables["tms"], task, bool(cfg.follow_motion),
                                      str(cfg.mode)) for task in tasks}  # fmt: skip

@@ -6,8 +6,9 @@ defaults:
   - /common
   - /tracking: local
   - /arm: puma560
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/benchmark_kinematics: ${profile}  # profile=quick: conf/profile/benchmark_kinematics/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: benchmark_kinematics
 benchmark:

@@ -8,8 +8,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/benchmark_objects: ${profile}  # profile=quick: conf/profile/benchmark_objects/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: benchmark_objects
 # relative paths are read from the project root; the shared scans sit beside the checkout

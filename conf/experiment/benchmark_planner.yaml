@@ -7,8 +7,9 @@ defaults:
   - /common
   - /tracking: local
   - /dataset@labels_dataset: thumb_placements
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/benchmark_planner: ${profile}  # profile=quick: conf/profile/benchmark_planner/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: benchmark_planner
 benchmark:

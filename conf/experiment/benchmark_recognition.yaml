@@ -5,8 +5,9 @@ defaults:
   - /common
   - /tracking: local
   - /dataset: glove_trajectories
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/benchmark_recognition: ${profile}  # profile=quick: conf/profile/benchmark_recognition/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: benchmark_recognition
 benchmark:

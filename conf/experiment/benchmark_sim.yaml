@@ -4,8 +4,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/benchmark_sim: ${profile}  # profile=quick: conf/profile/benchmark_sim/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: benchmark_sim
 benchmark:

@@ -9,8 +9,9 @@ defaults:
   - /common
   - /tracking: local
   - /dataset@dataset: twc            # the recipe's version: the one plan() reads
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/cone_discretisation: ${profile}  # profile=quick: conf/profile/cone_discretisation/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: cone_discretisation
 planner:

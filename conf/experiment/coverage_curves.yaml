@@ -4,8 +4,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/coverage_curves: ${profile}  # profile=quick: conf/profile/coverage_curves/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: coverage_curves
 coverage:

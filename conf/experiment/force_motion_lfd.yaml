@@ -6,8 +6,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/force_motion_lfd: ${profile}  # profile=quick: conf/profile/force_motion_lfd/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: force_motion_lfd
 demos:

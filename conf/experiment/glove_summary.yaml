@@ -4,8 +4,9 @@ defaults:
   - /common
   - /tracking: local
   - /dataset: glove_trajectories
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/glove_summary: ${profile}  # profile=quick: conf/profile/glove_summary/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: glove_summary
 summary:

@@ -3,8 +3,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/grasp_renders: ${profile}  # profile=quick: conf/profile/grasp_renders/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: grasp_renders
 renders:

@@ -8,6 +8,7 @@ defaults:
   - /tracking: local
   - _self_
   - /power: null     # power=full: conf/power/full.yaml, merged after this file
+  - optional /profile/lift_success: ${profile}  # profile=quick: conf/profile/lift_success/quick.yaml
   - override /hydra/launcher: local
 experiment:
   name: lift_success

@@ -7,8 +7,9 @@ defaults:
   - /tracking: local
   - /arm@arms.puma560: puma560
   - /arm@arms.fanuc_lrmate200ic: fanuc_lrmate200ic
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/motion_effort: ${profile}  # profile=quick: conf/profile/motion_effort/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: motion_effort
 tms_source: builtin     # built-in synthetic task motions (no TMS dataset yet)

@@ -7,8 +7,9 @@ defaults:
   - /tracking: local
   - /dataset: object_set
   - /dataset@labels_dataset: thumb_placements
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/object_library: ${profile}  # profile=quick: conf/profile/object_library/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: object_library
 figures:

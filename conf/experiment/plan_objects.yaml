@@ -11,8 +11,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/plan_objects: ${profile}  # profile=quick: conf/profile/plan_objects/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: plan_objects
 objects_dir: ../shared/meshes/ocrtoc   # relative paths are read from the project root

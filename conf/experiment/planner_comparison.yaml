@@ -12,8 +12,9 @@ defaults:
   - /object_set: table4
   - /dataset@labels_dataset: thumb_placements
   - /dataset@twc_dataset: twc
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/planner_comparison: ${profile}  # profile=quick: conf/profile/planner_comparison/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: planner_comparison
 comparison:

@@ -25,8 +25,9 @@ defaults:
   - /classifier@methods.raw_hausdorff: raw_hausdorff
   - /classifier@methods.lda_final_pose_knn: lda_final_pose_knn
   - /classifier@methods.lda_final_pose: lda_final_pose
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/recognition_cv: ${profile}  # profile=quick: conf/profile/recognition_cv/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: recognition_cv
 recognition:

@@ -10,6 +10,7 @@ defaults:
   - /tracking: local
   - _self_
   - /power: null     # power=full: conf/power/full.yaml, merged after this file
+  - optional /profile/task_execution: ${profile}  # profile=quick: conf/profile/task_execution/quick.yaml
   - override /hydra/launcher: local
 experiment:
   name: task_execution
@@ -41,6 +42,7 @@ tasks:               # task -> robot grasp type (null = no type constraint)
   mouse_sliding: power
   plug_insertion: precision
   bulb_screwing: power
+run_tasks: null      # which of `tasks` to run (null = all), e.g. [mouse_sliding]
 datasets:            # null = the planner's recipes (conf/dataset/twc.yaml, tms.yaml)
   twc: null
   tms: null

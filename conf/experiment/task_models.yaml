@@ -4,8 +4,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/task_models: ${profile}  # profile=quick: conf/profile/task_models/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: task_models
 dataset:

@@ -10,8 +10,9 @@ defaults:
   - /tracking: local
   - /dataset@dataset: twc            # the recipes' versions: the ones plan() reads
   - /dataset@motion_dataset: tms
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/task_vs_epsilon: ${profile}  # profile=quick: conf/profile/task_vs_epsilon/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: task_vs_epsilon
 planner:

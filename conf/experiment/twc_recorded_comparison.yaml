@@ -10,8 +10,9 @@
 defaults:
   - /common
   - /tracking: local
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/twc_recorded_comparison: ${profile}  # profile=quick: conf/profile/twc_recorded_comparison/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: twc_recorded_comparison
 task: screwdriver_screwing

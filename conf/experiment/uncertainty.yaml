@@ -8,8 +8,9 @@ defaults:
   - /common
   - /tracking: local
   - /dataset@labels_dataset: thumb_placements
-  - override /hydra/launcher: local
   - _self_
+  - optional /profile/uncertainty: ${profile}  # profile=quick: conf/profile/uncertainty/quick.yaml
+  - override /hydra/launcher: local
 experiment:
   name: uncertainty
 objects: [sphere, box, cylinder, torus, cone]

@@ -1,0 +1,6 @@
+# @package _global_
+# profile=quick: a smoke run (conf/profile/quick.yaml); its numbers mean nothing.
+benchmark:
+  quick: true        # a tenth of the candidates below
+  objects: [sphere]
+  candidates: {barrett: 200, shadow: 60}

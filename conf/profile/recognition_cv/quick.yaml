@@ -1,0 +1,7 @@
+# @package _global_
+# profile=quick: a smoke run (conf/profile/quick.yaml); its numbers mean nothing.
+recognition:
+  protocols: [unknown_users]          # 4 folds (one per subject)
+  methods: [lpp_hausdorff, lda_final_pose_knn]
+  figure_protocol: unknown_users
+  embedding_per_class: 5
