@@ -49,11 +49,13 @@ reproduce: $(STAMP)
 # A smoke run of every experiment of the main job with small inputs (profile=quick: fewer
 # seeds, trials, candidates, folds, objects). Its runs go to mlruns/quick/mlflow.db tagged
 # taskgrasp.profile=quick, its report to reports/out/quick/; the main report never shows them.
+# The experiments are started directly (as `taskgrasp run` does): one Python start-up fewer each.
+QUICK_FLAGS := profile=quick $(if $(filter-out 0,$(SKIP_UNCHANGED)),skip_unchanged=true)
 reproduce-quick: $(STAMP)
 	$(BIN)/taskgrasp datasets build $(DEFAULT_DATASETS) --exist-ok
 	@set -e; for name in $(MAIN_JOB); do \
-		echo "$(BIN)/taskgrasp run $$name profile=quick $(RUN_FLAGS)"; \
-		$(BIN)/taskgrasp run $$name $(RUN_FLAGS) profile=quick; \
+		echo "$(BIN)/python -m experiments.$$name $(QUICK_FLAGS)"; \
+		$(BIN)/python -m experiments.$$name $(QUICK_FLAGS); \
 	done
 	$(BIN)/python -m reports.build --profile quick
 

@@ -91,15 +91,18 @@ def main_job() -> list[str]:
     return re.search(r"^MAIN_JOB := (.*)$", text, re.M).group(1).split()
 
 
+RECIPES = {"reproduce": "taskgrasp run $$name", "reproduce-quick": "experiments.$$name"}
+
+
 def test_the_main_job_lists_experiments_and_both_targets_run_it():
     job = main_job()
     assert len(job) == len(set(job)) >= 20 and set(job) <= set(EXPERIMENTS)
     text = MAKEFILE.read_text()
-    for target in ("reproduce", "reproduce-quick"):
-        recipe = text.split(f"\n{target}: ", 1)[1].split("\n\n", 1)[0]
-        assert "for name in $(MAIN_JOB)" in recipe and "taskgrasp run $$name" in recipe, target
-    quick = text.split("\nreproduce-quick: ", 1)[1].split("\n\n", 1)[0]
-    assert "profile=quick" in quick and "reports.build --profile quick" in quick
+    recipes = {t: text.split(f"\n{t}: ", 1)[1].split("\n\n", 1)[0] for t in RECIPES}
+    for target, runs in RECIPES.items():
+        assert "for name in $(MAIN_JOB)" in recipes[target] and runs in recipes[target], target
+    assert "QUICK_FLAGS := profile=quick" in text
+    assert "reports.build --profile quick" in recipes["reproduce-quick"]
 
 
 def _smaller(key: str, quick, full) -> bool | None:
@@ -111,7 +114,7 @@ def _smaller(key: str, quick, full) -> bool | None:
     if isinstance(full, bool) or isinstance(quick, bool):
         return None
     if isinstance(full, int | float) and isinstance(quick, int | float):
-        if "step" in key.rsplit(".", 1)[-1]:  # a coarser grid step is less work
+        if re.search("step|stride", key.rsplit(".", 1)[-1]):  # coarser grid/stride: less work
             return True if quick > full else (False if quick == full else None)
         return True if quick < full else (False if quick == full else None)
     if isinstance(full, list) and isinstance(quick, list):

@@ -1,6 +1,6 @@
 # @package _global_
 # profile=quick: a smoke run (conf/profile/quick.yaml); its numbers mean nothing.
-objects: [mug, cup]
+objects: [mug]
 trials: 2
 planning:
   max_labels: 4

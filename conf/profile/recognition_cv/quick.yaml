@@ -5,3 +5,7 @@ recognition:
   methods: [lpp_hausdorff, lda_final_pose_knn]
   figure_protocol: unknown_users
   embedding_per_class: 5
+methods:
+  lpp_hausdorff:
+    params:
+      frame_stride: 4                 # LPP fitted on every 4th frame
