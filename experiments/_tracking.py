@@ -54,6 +54,7 @@ from experiments import _fingerprint
 from taskgrasp import paths
 from taskgrasp.data.errors import DatasetError
 from taskgrasp.data.refs import Version, check_name
+from taskgrasp.data.store import DatasetStore
 
 PARENT_RUN_ENV = "TASKGRASP_MLFLOW_PARENT_RUN_ID"
 PARENT_RUN_FILE = ".mlflow_parent_run_id"
@@ -723,8 +724,6 @@ READ_TAG = "taskgrasp.fingerprint.datasets_read"
 
 def _dataset_digests(refs, store=None) -> dict[str, str]:
     """``{ref: content digest}`` in the current dataset store (``absent`` when not there)."""
-    from taskgrasp.data.store import DatasetStore
-
     store = store or DatasetStore(paths.datasets_root())
     digests = {}
     for ref in refs:
@@ -775,7 +774,7 @@ def reusable_run(experiment: str, profile: str, parts: dict[str, str], store=Non
     if FINGERPRINT_TAG not in tags:
         return None, f"the newest run {short} has no fingerprint"
     changed = [n for n, v in parts.items() if tags.get(PART_TAG.format(n)) != v]
-    if "unhashable" in parts.values():
+    if _fingerprint.UNHASHABLE in parts.values():
         return None, "a folder it names is too large to fingerprint"
     read = [r for r in tags.get(READ_TAG, "").split(",") if r]
     fingerprint, datasets = run_fingerprint(parts, read, store)
