@@ -3,4 +3,5 @@
 benchmark:
   quick: true        # a tenth of the candidates below
   objects: [sphere]
+  scans: []          # no scanned meshes in a smoke run
   candidates: {barrett: 200, shadow: 60}
