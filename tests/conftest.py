@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 
@@ -47,14 +48,20 @@ class ExperimentRunner:
     Datasets go to ``<root>/datasets`` (:attr:`store`), MLflow to ``<root>/mlflow.db``
     (:attr:`uri`, also set as this process's tracking URI so a test can search the runs), run
     and sweep folders under ``<root>``: the project's own stores are never touched.
+
+    ``empty_store`` is a migrated MLflow database without runs, copied to ``<root>/mlflow.db``
+    so that each experiment test does not migrate its own (seconds of CPU each); without it the
+    first experiment creates the store itself.
     """
 
-    def __init__(self, root):
+    def __init__(self, root, empty_store=None):
         from taskgrasp.data.store import DatasetStore
 
         self.root = root
         self.store = DatasetStore(root / "datasets")
         self.uri = f"sqlite:///{root / 'mlflow.db'}"
+        if empty_store is not None:  # a copy of a migrated, empty MLflow database
+            shutil.copyfile(empty_store, root / "mlflow.db")
         self.env = dict(
             os.environ, TASKGRASP_DATASETS=str(root / "datasets"), MLFLOW_TRACKING_URI=self.uri
         )
@@ -78,7 +85,35 @@ class ExperimentRunner:
         return proc
 
 
+@pytest.fixture(scope="session")
+def empty_mlflow_store(tmp_path_factory):
+    """A freshly created and migrated MLflow SQLite database, made once per test process.
+
+    Made by the experiments' own :func:`experiments._tracking.prepare_store` (whose first-run
+    creation tests/test_tracking.py tests), so a copy is what an experiment's first run makes.
+    """
+    from experiments._tracking import prepare_store
+
+    database = tmp_path_factory.mktemp("empty_mlflow") / "mlflow.db"
+    prepare_store(f"sqlite:///{database}")
+    return database
+
+
 @pytest.fixture
-def experiment(tmp_path) -> ExperimentRunner:
-    """An :class:`ExperimentRunner` with its stores under ``tmp_path``."""
-    return ExperimentRunner(tmp_path)
+def experiment(tmp_path, empty_mlflow_store):
+    """An :class:`ExperimentRunner` with its stores under ``tmp_path`` (MLflow's copied empty).
+
+    The tracking URI it sets (in mlflow and ``$MLFLOW_TRACKING_URI``) is restored afterwards, so
+    no later test sees this test's store.
+    """
+    before = os.environ.get("MLFLOW_TRACKING_URI")
+    yield ExperimentRunner(tmp_path, empty_mlflow_store)
+    mlflow.set_tracking_uri(before)
+
+
+@pytest.fixture
+def fresh_experiment(tmp_path):
+    """An :class:`ExperimentRunner` whose first experiment creates the MLflow store itself."""
+    before = os.environ.get("MLFLOW_TRACKING_URI")
+    yield ExperimentRunner(tmp_path)
+    mlflow.set_tracking_uri(before)

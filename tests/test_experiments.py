@@ -16,6 +16,13 @@ NAME = "glove_trajectories"
 
 
 @pytest.fixture
+def experiment(fresh_experiment):
+    """Here the first experiment of each test creates the MLflow store, as on a new machine
+    (elsewhere tests start from a copied empty store)."""
+    return fresh_experiment
+
+
+@pytest.fixture
 def digest(experiment, glove_table):
     """Publish the small glove table in the runner's store; its content digest."""
     manifest = experiment.store.write(
