@@ -20,10 +20,15 @@ $(STAMP): pyproject.toml requirements.lock
 venv: $(STAMP)
 
 # The layer contract (pyproject.toml [tool.importlinter], ARCHITECTURE.md) first: an upward
-# import between packages fails the run before the tests start.
+# import between packages fails the run before the tests start. The tests then run in
+# parallel (pytest-xdist): one worker per core, at most 4 (an experiment test starts up to 2
+# processes of its own). worksteal gives each worker one contiguous half of the tests, so a
+# module's shared fixtures (simulations, plans) are mostly computed once, and moves tests to a
+# worker that runs out. Serially: make test PYTEST_ARGS='-p no:xdist'.
+PYTEST_ARGS ?= -n auto --maxprocesses=4 --dist worksteal
 test: $(STAMP)
 	$(BIN)/lint-imports
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest $(PYTEST_ARGS)
 
 # The main job on the embedded defaults: build the default datasets (or verify them when
 # they exist), run the default experiments, then rebuild the report from the MLflow runs.
