@@ -24,7 +24,9 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import os
+import shutil
 import tempfile
+import weakref
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -131,8 +133,17 @@ class SimClient:
         pb = _pb()
         self.cid = pb.connect(pb.DIRECT)
         self.pid = os.getpid()
-        self.cache_dir = Path(cache_dir or tempfile.mkdtemp(prefix=f"taskgrasp-sim-{os.getpid()}-"))
-        self.cache_dir.mkdir(parents=True, exist_ok=True)
+        if cache_dir is None:
+            # a folder of its own, removed when the client goes (or at exit) by this process
+            # only: a forked child that inherits the client must not delete its parent's files
+            self.cache_dir = Path(tempfile.mkdtemp(prefix=f"taskgrasp-sim-{self.pid}-"))
+            self._remove_cache = weakref.finalize(
+                self, _remove_own_folder, self.cache_dir, self.pid
+            )
+        else:
+            self.cache_dir = Path(cache_dir)
+            self.cache_dir.mkdir(parents=True, exist_ok=True)
+            self._remove_cache = None
         self._hands: dict = {}
         self._hand_bodies: dict = {}
         self._objects: dict = {}
@@ -233,6 +244,14 @@ class SimClient:
         self._hand_bodies.clear()
         self._objects.clear()
         self._by_id.clear()
+        if self._remove_cache is not None:
+            self._remove_cache()  # pybullet read the URDF and OBJ files when it loaded them
+
+
+def _remove_own_folder(path: Path, owner_pid: int) -> None:
+    """Remove the client's temporary folder ``path`` if this process (``owner_pid``) made it."""
+    if os.getpid() == owner_pid:
+        shutil.rmtree(path, ignore_errors=True)
 
 
 _CLIENT: SimClient | None = None

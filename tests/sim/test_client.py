@@ -7,7 +7,7 @@ import pybullet as pb
 from _sim_testlib import palm_pose
 
 from taskgrasp.sim import autograsp, get_client, wrist_from_palm
-from taskgrasp.sim.client import sphere_radius
+from taskgrasp.sim.client import SimClient, _remove_own_folder, sphere_radius
 
 
 def test_one_client_and_no_reloading(hands, objects):
@@ -22,6 +22,24 @@ def test_one_client_and_no_reloading(hands, objects):
         autograsp(hand, obj, T)
     assert pb.getNumBodies(physicsClientId=client.cid) == n_bodies
     assert client.hand(hand).body == body_hand and client.object(obj) == body_obj
+
+
+def test_a_client_removes_its_own_temporary_folder_and_only_in_its_own_process(hands, tmp_path):
+    client = SimClient()
+    client.hand(hands["barrett"])  # writes the URDF into the folder
+    folder = client.cache_dir
+    assert folder.name.startswith("taskgrasp-sim-") and any(folder.iterdir())
+    client.close()
+    assert not folder.exists()
+    # a folder given by the caller is theirs: kept after close
+    given = SimClient(cache_dir=tmp_path / "cache")
+    given.hand(hands["barrett"])
+    given.close()
+    assert any((tmp_path / "cache").iterdir())
+    # the clean-up of a client inherited by a forked child (another pid) leaves the folder
+    (tmp_path / "theirs").mkdir()
+    _remove_own_folder(tmp_path / "theirs", owner_pid=-1)
+    assert (tmp_path / "theirs").is_dir()
 
 
 def test_sphere_detection(objects):
