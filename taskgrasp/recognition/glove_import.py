@@ -71,6 +71,8 @@ _LABEL_SOURCES = ("folder", "column", "filename")
 _ON_ERROR = ("skip", "reject")
 _TIME_RESETS = ("continue", "split", "refuse")
 _PATTERN_GROUPS = frozenset({"subject", "session", "object", "grasp_type", "trial"})
+#: The options that name one non-sensor column each (besides the label and IMU columns).
+_ROLE_OPTIONS = ("time_column", "counter_column", "subject_column", "object_column", "trial_column")
 _INT16_MAX = 32767
 #: A step longer than this many median steps is a gap.
 GAP_FACTOR = 1.5
@@ -281,13 +283,7 @@ class GloveCsvOptions:
             "label_column",
             f"must be a column name or position; got {self.label_column!r}",
         )
-        for name in (
-            "time_column",
-            "counter_column",
-            "subject_column",
-            "object_column",
-            "trial_column",
-        ):
+        for name in _ROLE_OPTIONS:
             value = getattr(self, name)
             _fail(
                 value is None or _is_column(value),
@@ -406,13 +402,7 @@ class GloveCsvOptions:
         """Configured non-sensor columns (label, time, counter, metadata, IMU) and their
         option names."""
         roles = [(self.label_column, "label_column")] if self.label_from == "column" else []
-        for name in (
-            "time_column",
-            "counter_column",
-            "subject_column",
-            "object_column",
-            "trial_column",
-        ):
+        for name in _ROLE_OPTIONS:
             if getattr(self, name) is not None:
                 roles.append((getattr(self, name), name))
         for name in ("subject_from", "session_from"):
