@@ -10,6 +10,7 @@ import re
 import shutil
 
 import mlflow
+import pyarrow.compute as pc
 import pytest
 
 from experiments import _tracking
@@ -84,9 +85,10 @@ def test_a_changed_dataset_digest_runs_again(experiment, glove_table):
     experiment("glove_summary", "skip_unchanged=true")
     # the same version rebuilt with other content (by hand: versions are immutable)
     shutil.rmtree(experiment.root / "datasets" / NAME / "v1.0.0")
-    from conftest import make_glove_table
-
-    _publish(experiment, make_glove_table(seed=1))
+    # other content: the table without its first recording (not ``from conftest import``:
+    # under xdist that name may resolve to another folder's conftest)
+    ids = glove_table.column("trajectory_id")
+    _publish(experiment, glove_table.filter(pc.not_equal(ids, ids[0])))
     proc = experiment("glove_summary", "skip_unchanged=true")
     assert "its datasets changed since the newest run" in proc.stdout
     assert len(_runs()) == 2
