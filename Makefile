@@ -39,28 +39,27 @@ MAIN_JOB := glove_summary benchmark_datasets coverage_curves benchmark_wrench mo
 DEFAULT_DATASETS := glove_trajectories object_set thumb_placements twc tms
 # SKIP_UNCHANGED=1: an experiment whose newest finished run has the same fingerprint (config,
 # code, package versions, named files, dataset digests) is not run again (one line names it).
-RUN_FLAGS := $(if $(filter-out 0,$(SKIP_UNCHANGED)),--skip-unchanged)
+SKIP_FLAG := $(if $(filter-out 0,$(SKIP_UNCHANGED)),skip_unchanged=true)
 
 # The main job on the embedded defaults: build the default datasets (or verify them when
 # they exist), run the default experiments, then rebuild the report from the MLflow runs.
+# Each experiment is started directly, as `taskgrasp run NAME` does (one Python start-up fewer).
 reproduce: $(STAMP)
 	$(BIN)/taskgrasp datasets build $(DEFAULT_DATASETS) --exist-ok
 	@set -e; for name in $(MAIN_JOB); do \
-		echo "$(BIN)/taskgrasp run $$name $(RUN_FLAGS)"; \
-		$(BIN)/taskgrasp run $$name $(RUN_FLAGS); \
+		echo "$(BIN)/python -m experiments.$$name $(SKIP_FLAG)"; \
+		$(BIN)/python -m experiments.$$name $(SKIP_FLAG); \
 	done
 	$(BIN)/python -m reports.build
 
 # A smoke run of every experiment of the main job with small inputs (profile=quick: fewer
 # seeds, trials, candidates, folds, objects). Its runs go to mlruns/quick/mlflow.db tagged
 # taskgrasp.profile=quick, its report to reports/out/quick/; the main report never shows them.
-# The experiments are started directly (as `taskgrasp run` does): one Python start-up fewer each.
-QUICK_FLAGS := profile=quick $(if $(filter-out 0,$(SKIP_UNCHANGED)),skip_unchanged=true)
 reproduce-quick: $(STAMP)
 	$(BIN)/taskgrasp datasets build $(DEFAULT_DATASETS) --exist-ok
 	@set -e; for name in $(MAIN_JOB); do \
-		echo "$(BIN)/python -m experiments.$$name $(QUICK_FLAGS)"; \
-		$(BIN)/python -m experiments.$$name $(QUICK_FLAGS); \
+		echo "$(BIN)/python -m experiments.$$name profile=quick $(SKIP_FLAG)"; \
+		$(BIN)/python -m experiments.$$name profile=quick $(SKIP_FLAG); \
 	done
 	$(BIN)/python -m reports.build --profile quick
 

@@ -91,7 +91,7 @@ def main_job() -> list[str]:
     return re.search(r"^MAIN_JOB := (.*)$", text, re.M).group(1).split()
 
 
-RECIPES = {"reproduce": "taskgrasp run $$name", "reproduce-quick": "experiments.$$name"}
+RECIPES = {"reproduce": "experiments.$$name", "reproduce-quick": "experiments.$$name profile=quick"}
 
 
 def test_the_main_job_lists_experiments_and_both_targets_run_it():
@@ -101,7 +101,6 @@ def test_the_main_job_lists_experiments_and_both_targets_run_it():
     recipes = {t: text.split(f"\n{t}: ", 1)[1].split("\n\n", 1)[0] for t in RECIPES}
     for target, runs in RECIPES.items():
         assert "for name in $(MAIN_JOB)" in recipes[target] and runs in recipes[target], target
-    assert "QUICK_FLAGS := profile=quick" in text
     assert "reports.build --profile quick" in recipes["reproduce-quick"]
 
 
