@@ -3,9 +3,9 @@ scalar-last quaternion), inverse, rotation angle, min-jerk ramp."""
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from taskgrasp.sim.demonstration import _quat_to_R
+import numpy as np
 
 
 def _pb():
@@ -16,26 +16,35 @@ def _pb():
 
 # ---------------------------------------------------------------------------- helpers
 def _R_quat(R) -> list:
-    """Scalar-last quaternion of a rotation matrix (Shepperd's method)."""
-    t = R[0, 0] + R[1, 1] + R[2, 2]
+    """Scalar-last quaternion of a rotation matrix (Shepperd's method), in Python floats
+    (the same IEEE operations as on numpy scalars, without their overhead)."""
+    r = np.asarray(R, float).tolist()
+    t = r[0][0] + r[1][1] + r[2][2]
     if t > 0:
-        s = 2.0 * np.sqrt(t + 1.0)
-        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, s / 4]
+        s = 2.0 * math.sqrt(t + 1.0)
+        q = [(r[2][1] - r[1][2]) / s, (r[0][2] - r[2][0]) / s, (r[1][0] - r[0][1]) / s, s / 4]
     else:
-        i = int(np.argmax(np.diag(R)))
+        d = (r[0][0], r[1][1], r[2][2])
+        i = d.index(max(d))  # the first largest, as numpy's argmax
         j, k = (i + 1) % 3, (i + 2) % 3
-        s = 2.0 * np.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
-        q = [0.0, 0.0, 0.0, (R[k, j] - R[j, k]) / s]
-        q[i], q[j], q[k] = s / 4, (R[j, i] + R[i, j]) / s, (R[k, i] + R[i, k]) / s
-    n = np.sqrt(sum(v * v for v in q))
-    return [float(v / n) for v in q]
+        s = 2.0 * math.sqrt(1.0 + r[i][i] - r[j][j] - r[k][k])
+        q = [0.0, 0.0, 0.0, (r[k][j] - r[j][k]) / s]
+        q[i], q[j], q[k] = s / 4, (r[j][i] + r[i][j]) / s, (r[k][i] + r[i][k]) / s
+    n = math.sqrt(sum(v * v for v in q))
+    return [v / n for v in q]
 
 
 def _T(pos, quat) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3] = _quat_to_R(quat)
-    T[:3, 3] = pos
-    return T
+    """(4, 4) pose of a position (3,) and a scalar-last unit quaternion (4,): the entries of
+    :func:`~taskgrasp.sim.demonstration._quat_to_R`, the same expressions, in one array
+    (this runs a few times per physics step)."""
+    x, y, z, w = quat
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w), pos[0]],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w), pos[1]],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y), pos[2]],
+        [0.0, 0.0, 0.0, 1.0],
+    ], dtype=float)  # fmt: skip
 
 
 def _pq(T):
@@ -43,9 +52,11 @@ def _pq(T):
 
 
 def _inv(T) -> np.ndarray:
+    """Inverse (4, 4) of a rigid transform: ``[R^T, -R^T t]``."""
     out = np.eye(4)
-    out[:3, :3] = T[:3, :3].T
-    out[:3, 3] = -T[:3, :3].T @ T[:3, 3]
+    Rt = T[:3, :3].T
+    out[:3, :3] = Rt
+    out[:3, 3] = -Rt @ T[:3, 3]
     return out
 
 

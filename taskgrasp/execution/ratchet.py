@@ -139,19 +139,42 @@ def _stroke_times(t_a, t_b, ramp, dt) -> np.ndarray:
 
 class _WristTurn:
     """The wrist's accumulated (unwrapped) rotation from its first pose: the norm of the sum
-    of its per-step rotation vectors (world frame), so turns beyond 180 deg count."""
+    of its per-step rotation vectors (world frame), so turns beyond 180 deg count.
+
+    :meth:`update` keeps each step's rotation ``R_k R_{k-1}^T``; their rotation vectors are
+    taken in one vectorised scipy call when :attr:`total` or :attr:`max_angle` is read (the
+    same values as one call per step, summed in the same order by ``cumsum``).
+    """
 
     def __init__(self):
         self.R_prev = None
-        self.total = np.zeros(3)
-        self.max_angle = 0.0
+        self._steps: list = []  # (3, 3) per-step rotations, world frame
 
     def update(self, R) -> None:
         if self.R_prev is not None:
-            step = Rotation.from_matrix(R @ self.R_prev.T, assume_valid=True)  # pybullet's R
-            self.total += step.as_rotvec()
-            self.max_angle = max(self.max_angle, float(np.linalg.norm(self.total)))
+            self._steps.append(R @ self.R_prev.T)  # pybullet's R: valid rotations
         self.R_prev = np.array(R, float)
+
+    def _totals(self) -> np.ndarray:
+        """(n_steps, 3) the running sums of the per-step rotation vectors."""
+        if not self._steps:
+            return np.zeros((0, 3))
+        inc = Rotation.from_matrix(np.array(self._steps), assume_valid=True).as_rotvec()
+        return np.cumsum(inc, axis=0)
+
+    @property
+    def total(self) -> np.ndarray:
+        """(3,) the summed rotation vector (rad, world frame)."""
+        t = self._totals()
+        return t[-1] if len(t) else np.zeros(3)
+
+    @property
+    def max_angle(self) -> float:
+        """The largest norm of the summed rotation vector over the steps (rad)."""
+        out = 0.0
+        for t in self._totals():
+            out = max(out, float(np.linalg.norm(t)))
+        return out
 
 
 def _rotate_about(T, centre, axis, angle) -> np.ndarray:
