@@ -132,6 +132,13 @@ class _JointDrive:
 
     ``ramp(q_from, q_to, duration)`` starts a move; ``step(s)`` commands the fraction ``s``
     (0..1, min-jerk) of it and is called once per physics step.
+
+    A step's position commands (:meth:`_position`) are collected and sent in one
+    ``setJointMotorControlArray`` (:meth:`_send`): the same targets, forces and gains per
+    joint as one ``setJointMotorControl2`` each. That call has no ``maxVelocity``, and
+    pybullet keeps a motor's velocity clamp until it is set again, so a joint is sent alone
+    through ``setJointMotorControl2`` (with its ``maxVelocity``) whenever its clamp
+    ``vel_max`` is not the one last sent to it, as after a ramp.
     """
 
     #: pybullet position gain (fraction of the position error corrected per step)
@@ -140,8 +147,13 @@ class _JointDrive:
     def __init__(self, ex, body):
         self.ex, self.body = ex, body
         self.hand = ex.hand
+        self.pb, self.cid = _pb(), ex.cid
         self.q_from = self.q_to = None
         self.vel_max = np.array([float(j.velocity) for j in self.hand.movable_joints])
+        self._links = [int(i) for i in ex._qi]  # pybullet joint index of each joint
+        self._tau = [float(t) for t in ex.tau_max]
+        self._clamp_sent: dict = {}  # joint -> maxVelocity last sent to its motor
+        self._cmd: dict = {}  # joint -> (target, force) of this step
 
     def ramp(self, q_from, q_to, duration) -> None:
         self.q_from, self.q_to = np.asarray(q_from, float), np.asarray(q_to, float)
@@ -157,24 +169,47 @@ class _JointDrive:
         self.opening = True
 
     def step(self, s) -> None:
-        q_cmd = self.q_from + s * (self.q_to - self.q_from)
+        q_cmd = (self.q_from + s * (self.q_to - self.q_from)).tolist()
         for i in range(self.hand.n_joints):
-            self._position(i, q_cmd[i], self.ex.tau_max[i])
+            self._position(i, q_cmd[i], self._tau[i])
+        self._send()
 
     def _position(self, i, target, force) -> None:
-        pb = _pb()
-        pb.setJointMotorControl2(
-            self.body, int(self.ex._qi[i]), pb.POSITION_CONTROL, targetPosition=float(target),
-            force=float(force), positionGain=self.position_gain, velocityGain=1.0,
-            maxVelocity=float(self.vel_max[i]), physicsClientId=self.ex.cid,
-        )  # fmt: skip
+        """Queue a position command of joint ``i`` for this step (sent by :meth:`_send`; a
+        later command of the same joint replaces it, as a later pybullet call would)."""
+        self._cmd[i] = (float(target), float(force))
+
+    def _send(self) -> None:
+        """Send this step's position commands (class docstring)."""
+        pb, cid, batch = self.pb, self.cid, []
+        for i, (target, force) in self._cmd.items():
+            v = float(self.vel_max[i])
+            if self._clamp_sent.get(i) == v:
+                batch.append((i, target, force))
+                continue
+            pb.setJointMotorControl2(
+                self.body, self._links[i], pb.POSITION_CONTROL, targetPosition=target,
+                force=force, positionGain=self.position_gain, velocityGain=1.0,
+                maxVelocity=v, physicsClientId=cid,
+            )  # fmt: skip
+            self._clamp_sent[i] = v
+        self._cmd = {}
+        if batch:
+            n = len(batch)
+            pb.setJointMotorControlArray(
+                self.body, [self._links[i] for i, _, _ in batch], pb.POSITION_CONTROL,
+                targetPositions=[t for _, t, _ in batch], targetVelocities=[0.0] * n,
+                forces=[f for _, _, f in batch], positionGains=[self.position_gain] * n,
+                velocityGains=[1.0] * n, physicsClientId=cid,
+            )  # fmt: skip
 
     def _free(self, i) -> None:
         """No motor on joint ``i`` (it is driven through a gear constraint)."""
-        pb = _pb()
-        pb.setJointMotorControl2(self.body, int(self.ex._qi[i]), pb.VELOCITY_CONTROL,
+        pb = self.pb
+        pb.setJointMotorControl2(self.body, self._links[i], pb.VELOCITY_CONTROL,
                                  targetVelocity=0.0, force=0.0,
-                                 physicsClientId=self.ex.cid)  # fmt: skip
+                                 physicsClientId=self.cid)  # fmt: skip
+        self._clamp_sent.pop(i, None)  # its next position command sets the clamp again
 
 
 @dataclass
@@ -241,6 +276,8 @@ class _BarrettDrive(_JointDrive):
             m = pb.getDynamicsInfo(body, li, physicsClientId=cid)[0]
             if m > 0:
                 self._weights.append((li, [float(-m * g) for g in GRAVITY]))
+        self._weight_links = [li for li, _ in self._weights]
+        self._proximal_links = [self._links[f.proximal] for f in self.fingers]
 
     def _gear(self, i_a, i_b, ratio, offset) -> int:
         """A gear constraint ``theta_b = ratio theta_a + offset`` between joints a and b."""
@@ -286,25 +323,29 @@ class _BarrettDrive(_JointDrive):
         self.opening = True
 
     def step(self, s) -> None:
-        pb, cid = _pb(), self.ex.cid
-        for li, w in self._weights:
-            com = pb.getLinkState(self.body, li, physicsClientId=cid)[0]
-            pb.applyExternalForce(self.body, li, w, com, pb.WORLD_FRAME, physicsClientId=cid)
-        q_cmd = self.q_from + s * (self.q_to - self.q_from)
+        pb, cid, body = self.pb, self.cid, self.body
+        # the finger links' weights at their COMs (read first: forces do not move links)
+        states = pb.getLinkStates(body, self._weight_links, physicsClientId=cid)
+        for (li, w), st in zip(self._weights, states, strict=True):
+            pb.applyExternalForce(body, li, w, st[0], pb.WORLD_FRAME, physicsClientId=cid)
+        q_cmd = (self.q_from + s * (self.q_to - self.q_from)).tolist()
         for i in self.spread:  # one target, each finger its half of the spread motor
             self._position(i, q_cmd[i], 0.5 * self.lim.spread)
-        for f in self.fingers:
-            if self.opening:
+        if self.opening:
+            for f in self.fingers:
                 self._position(f.proximal, q_cmd[f.proximal], self.lim.clutch_hold)
                 self._position(f.distal, q_cmd[f.distal], self.lim.distal)
-            else:
-                self._finger(f, f.m_from + s * (f.m_to - f.m_from))
+        else:
+            rows = pb.getJointStates(body, self._proximal_links, physicsClientId=cid)
+            for f, row in zip(self.fingers, rows, strict=True):
+                self._finger(f, f.m_from + s * (f.m_to - f.m_from), row)
+        self._send()
 
-    def _finger(self, f: _Finger, m) -> None:
-        """Command one finger at motor position ``m`` and update its clutch."""
-        hand, pb, cid = self.hand, _pb(), self.ex.cid
-        q_p, v_p, _, tau = pb.getJointState(self.body, int(self.ex._qi[f.proximal]),
-                                            physicsClientId=cid)  # fmt: skip
+    def _finger(self, f: _Finger, m, state) -> None:
+        """Command one finger at motor position ``m`` and update its clutch (``state``: its
+        proximal joint's pybullet joint state at this step)."""
+        hand = self.hand
+        q_p, v_p, _, tau = state
         if f.hold is None:
             self._position(f.proximal, min(m, float(hand.upper[f.proximal])), self.lim.finger)
             stalled = (abs(tau) >= self.ex.params.breakaway_fraction * self.lim.finger
