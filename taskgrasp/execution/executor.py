@@ -237,6 +237,8 @@ class Executor:
         self.urdf.write_text(text, encoding="utf-8")
         self.tau_max = joint_torque_limits(hand, self.params.tip_force)
         self._obj_files: dict = {}
+        self._pb = pb
+        self._base: dict = {}  # body -> (position, quaternion) since the last step or reset
 
     # -------------------------------------------------------------- lifecycle
     def close(self) -> None:
@@ -335,15 +337,33 @@ class Executor:
             )
         pos_i, orn_i = pb.getDynamicsInfo(hand, -1, physicsClientId=cid)[3:5]
         self._T_base_inertial = _T(pos_i, orn_i)
+        self._T_inertial_base = _inv(self._T_base_inertial)
+        self._base = {}
         return body, hand, env
 
     def _set_wrist_reset(self, hand_body, T_world_wrist):
         pos, quat = _pq(T_world_wrist @ self._T_base_inertial)
-        _pb().resetBasePositionAndOrientation(hand_body, pos, quat, physicsClientId=self.cid)
+        self._pb.resetBasePositionAndOrientation(hand_body, pos, quat, physicsClientId=self.cid)
+        self._base = {}
+
+    def _base_state(self, body) -> tuple:
+        """``getBasePositionAndOrientation`` of ``body``, read once per physics step (the
+        cache is emptied by every step and reset: nothing else moves a body)."""
+        st = self._base.get(body)
+        if st is None:
+            st = self._base[body] = self._pb.getBasePositionAndOrientation(
+                body, physicsClientId=self.cid
+            )
+        return st
+
+    def _step(self) -> None:
+        """One physics step."""
+        self._pb.stepSimulation(physicsClientId=self.cid)
+        self._base = {}
 
     def _wrist(self, hand_body) -> np.ndarray:
-        pos, quat = _pb().getBasePositionAndOrientation(hand_body, physicsClientId=self.cid)
-        return _T(pos, quat) @ _inv(self._T_base_inertial)
+        pos, quat = self._base_state(hand_body)
+        return _T(pos, quat) @ self._T_inertial_base
 
     def _touch(self, hand_body, obj_body, T_ww, approach, backoff):
         """Back the wrist off (at most ``reach_tol``, 0.25 mm steps) until the hand touches
@@ -361,8 +381,8 @@ class Executor:
     def _apply_task_wrench(self, obj_body, w) -> None:
         """Apply the replayed wrench ``w`` (6,) (tool frame, about the COM) to the object for
         one step, and the environment's virtual force law (the socket thread) if any."""
-        pb, cid = _pb(), self.cid
-        pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
+        pb, cid = self._pb, self.cid
+        pos_o, quat_o = self._base_state(obj_body)
         R_o = _quat_to_R(quat_o)
         pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o), pb.WORLD_FRAME,
                               physicsClientId=cid)  # fmt: skip
@@ -620,24 +640,23 @@ class Executor:
                 pb.changeConstraint(wrist_c, pos, quat, maxForce=f_w,
                                     physicsClientId=cid)  # fmt: skip
             drive.step(s_drive)
-            pb.stepSimulation(physicsClientId=cid)
+            self._step()
             if k in frame_steps:
                 out_frames.append(((k - n_pre) * p.dt, phase, self._frame(obj_body, camera)))
             if k < n_close:
                 continue
             # --- monitor (while settling: against the pose at the release)
-            T_w = self._wrist(hand_body)
+            T_w, T_o = self._wrist(hand_body), self._obj_pose(obj_body)
             if phase in ("task", "regrasp"):
                 wrist_turn.update(T_w[:3, :3])
             if phase == "regrasp" and sched.stage[j] == "settle" and sched.u[j] >= 1.0:
                 # the regrasped tool: new slip reference, relocalised in the hand
-                T_o = self._obj_pose(obj_body)
                 T_ref_rel = _inv(T_w) @ T_o
                 T_tool0_wrist = _inv(T_o) @ T_w
                 if not in_env:
                     T_world_task = T_o @ _inv(disturbance.T_task_tool[int(sched.sample[j])])
                 n_regrasps += 1
-            rel = _inv(T_w) @ self._obj_pose(obj_body)
+            rel = _inv(T_w) @ T_o
             dp = float(np.linalg.norm(rel[:3, 3] - T_ref_rel[:3, 3]))
             da = _angle(T_ref_rel[:3, :3].T @ rel[:3, :3])
             t_rel = (k - n_pre + 1) * p.dt
@@ -735,7 +754,7 @@ class Executor:
         return None if r.success else r.message
 
     def _obj_pose(self, body) -> np.ndarray:
-        pos, quat = _pb().getBasePositionAndOrientation(body, physicsClientId=self.cid)
+        pos, quat = self._base_state(body)
         return _T(pos, quat)
 
     def _frame(self, obj_body, camera) -> np.ndarray:
