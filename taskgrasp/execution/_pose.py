@@ -66,10 +66,17 @@ def clamp(x: float, lo: float, hi: float) -> float:
     return min(max(x, lo), hi)
 
 
+def _norm(v) -> float:
+    """``float(np.linalg.norm(v))`` of a real 1-D array: numpy computes it as
+    ``sqrt(v.dot(v))``, the same dot here, without its argument handling."""
+    return math.sqrt(v.dot(v))
+
+
 def _angle(R) -> float:
     return float(np.arccos(clamp((R[0, 0] + R[1, 1] + R[2, 2] - 1.0) / 2.0, -1.0, 1.0)))
 
 
 def _mj(u):
-    u = clamp(u, 0.0, 1.0) if np.ndim(u) == 0 else np.clip(u, 0.0, 1.0)
+    scalar = isinstance(u, (float, int)) or np.ndim(u) == 0  # np.float64 is a float
+    u = clamp(u, 0.0, 1.0) if scalar else np.clip(u, 0.0, 1.0)
     return u**3 * (10 - 15 * u + 6 * u**2)

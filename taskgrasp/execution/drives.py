@@ -182,8 +182,9 @@ class _JointDrive:
     def _send(self) -> None:
         """Send this step's position commands (class docstring)."""
         pb, cid, batch = self.pb, self.cid, []
+        vel = self.vel_max.tolist()
         for i, (target, force) in self._cmd.items():
-            v = float(self.vel_max[i])
+            v = vel[i]
             if self._clamp_sent.get(i) == v:
                 batch.append((i, target, force))
                 continue
@@ -278,6 +279,8 @@ class _BarrettDrive(_JointDrive):
                 self._weights.append((li, [float(-m * g) for g in GRAVITY]))
         self._weight_links = [li for li, _ in self._weights]
         self._proximal_links = [self._links[f.proximal] for f in self.fingers]
+        self._lower, self._upper = hand.lower.tolist(), hand.upper.tolist()
+        self._stall_torque = ex.params.breakaway_fraction * self.lim.finger  # also the preload
 
     def _gear(self, i_a, i_b, ratio, offset) -> int:
         """A gear constraint ``theta_b = ratio theta_a + offset`` between joints a and b."""
@@ -344,20 +347,18 @@ class _BarrettDrive(_JointDrive):
     def _finger(self, f: _Finger, m, state) -> None:
         """Command one finger at motor position ``m`` and update its clutch (``state``: its
         proximal joint's pybullet joint state at this step)."""
-        hand = self.hand
         q_p, v_p, _, tau = state
         if f.hold is None:
-            self._position(f.proximal, min(m, float(hand.upper[f.proximal])), self.lim.finger)
-            stalled = (abs(tau) >= self.ex.params.breakaway_fraction * self.lim.finger
-                       and abs(v_p) < _STALL_SPEED)  # fmt: skip
+            self._position(f.proximal, min(m, self._upper[f.proximal]), self.lim.finger)
+            stalled = abs(tau) >= self._stall_torque and abs(v_p) < _STALL_SPEED
             f.strain = f.strain + 1 if stalled else 0
             if f.strain < self.n_break:
                 return
             self._release(f)  # TorqueSwitch breakaway
             f.hold = float(q_p)
         self._hold_proximal(f, q_p)
-        d_target = clamp(self.coupling * m + f.offset, hand.lower[f.distal],
-                         hand.upper[f.distal])  # fmt: skip
+        d_target = clamp(self.coupling * m + f.offset, self._lower[f.distal],
+                         self._upper[f.distal])  # fmt: skip
         self._position(f.distal, d_target, self.lim.distal)
 
     def _hold_proximal(self, f: _Finger, q_p) -> None:
@@ -368,9 +369,8 @@ class _BarrettDrive(_JointDrive):
         if q_p < f.hold - _BACKDRIVE_TOL:
             self._position(f.proximal, f.hold, self.lim.clutch_hold)
         else:
-            preload = self.ex.params.breakaway_fraction * self.lim.finger
-            target = min(f.hold + _PRELOAD_TRAVEL, float(self.hand.upper[f.proximal]))
-            self._position(f.proximal, target, preload)
+            target = min(f.hold + _PRELOAD_TRAVEL, self._upper[f.proximal])
+            self._position(f.proximal, target, self._stall_torque)
 
     @property
     def broken_away(self) -> tuple:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from taskgrasp.execution._pose import _T, _angle, _inv, _mj, _R_quat, clamp
+from taskgrasp.execution._pose import _T, _angle, _inv, _mj, _norm, _R_quat, clamp
 from taskgrasp.execution.ratchet import _WristTurn
 from taskgrasp.sim.demonstration import _quat_to_R
 
@@ -94,3 +94,10 @@ def test_pose_helpers_equal_their_numpy_forms():
         T = _T(p, q)
         assert np.array_equal(T, T_old) and np.array_equal(_inv(T), inv_old)
         assert _R_quat(T[:3, :3]) == _old_R_quat(T_old[:3, :3])
+
+
+def test_norm_is_numpy_norm_bit_for_bit():
+    rng = np.random.default_rng(2)
+    for v in rng.normal(size=(5000, 3)) * rng.choice([1e-9, 1e-3, 1.0, 1e3], size=(5000, 1)):
+        assert _norm(v) == float(np.linalg.norm(v))
+    assert _norm(np.zeros(3)) == 0.0
