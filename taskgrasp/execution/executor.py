@@ -135,7 +135,7 @@ from taskgrasp.sim.autograsp import palm_direction
 from taskgrasp.sim.demonstration import _quat_to_R
 from taskgrasp.sim.environments import build_environment
 
-from ._pose import _T, _angle, _inv, _mj, _pb, _pq
+from ._pose import _T, _angle, _inv, _mj, _norm, _pb, _pq
 from .drives import (
     BarrettMotorLimits,
     _BarrettDrive,
@@ -384,9 +384,9 @@ class Executor:
         pb, cid = self._pb, self.cid
         pos_o, quat_o = self._base_state(obj_body)
         R_o = _quat_to_R(quat_o)
-        pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o), pb.WORLD_FRAME,
-                              physicsClientId=cid)  # fmt: skip
-        pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,
+        pb.applyExternalForce(obj_body, -1, (R_o @ w[:3]).tolist(), list(pos_o),
+                              pb.WORLD_FRAME, physicsClientId=cid)  # fmt: skip
+        pb.applyExternalTorque(obj_body, -1, (R_o @ w[3:]).tolist(), pb.WORLD_FRAME,
                                physicsClientId=cid)  # fmt: skip
         if self._environment is not None and self._environment.virtual is not None:
             v_o, w_o = pb.getBaseVelocity(obj_body, physicsClientId=cid)
@@ -596,6 +596,10 @@ class Executor:
         ang_tol = np.deg2rad(p.angle_tol_deg)
         n_lag, n_block = 0, max(1, round(p.block_time / p.dt))
         wrist_turn, n_regrasps = _WristTurn(), 0
+        # the last wrist command sent, the lift's and the task's (by sample and
+        # relocalisation), reused while unchanged
+        T_sent = T_lift = T_task = None
+        u_lift, task_key, n_loc = None, None, 0
 
         for k in range(n_total):
             # --- phase and references
@@ -609,8 +613,10 @@ class Executor:
             elif k < n_pre + n_lift + n_hold:
                 phase = "lift"
                 u = _mj((k - n_pre + 1) / max(n_lift, 1))
-                T_cmd = T_ww.copy()
-                T_cmd[2, 3] += p.lift_height * u
+                if u != u_lift:  # (the hold repeats u = 1)
+                    T_lift, u_lift = T_ww.copy(), u
+                    T_lift[2, 3] += p.lift_height * u
+                T_cmd = T_lift
             elif sched.stage[j := k - n_pre - n_lift - n_hold] != "move":
                 phase = "regrasp"
                 st = sched.strokes
@@ -627,7 +633,11 @@ class Executor:
                         T_tool0_wrist = _inv(T_o) @ self._wrist(hand_body)
                         T_world_task = (np.eye(4) if in_env else
                                         T_o @ _inv(disturbance.T_task_tool[0]))  # fmt: skip
-                    T_cmd = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
+                        n_loc += 1
+                    if task_key != (i, n_loc):  # (consecutive steps replay one sample)
+                        T_task = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
+                        task_key = (i, n_loc)
+                    T_cmd = T_task
                 self._apply_task_wrench(obj_body, disturbance.wrench[i])
             if k == n_close:  # release the fixture: the object settles into the grasp
                 T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
@@ -635,7 +645,9 @@ class Executor:
             if k == n_pre:  # the grasp reference: the object pose in the wrist after settling
                 T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
             if k >= n_pre or k == 0:
-                pos, quat = _pq(T_cmd @ self._T_base_inertial)
+                if T_cmd is not T_sent:  # the same command as the last step: its pose
+                    pos, quat = _pq(T_cmd @ self._T_base_inertial)
+                    T_sent = T_cmd
                 f_w = p.task_wrist_force if in_env and phase == "task" else p.wrist_max_force
                 pb.changeConstraint(wrist_c, pos, quat, maxForce=f_w,
                                     physicsClientId=cid)  # fmt: skip
@@ -655,14 +667,15 @@ class Executor:
                 T_tool0_wrist = _inv(T_o) @ T_w
                 if not in_env:
                     T_world_task = T_o @ _inv(disturbance.T_task_tool[int(sched.sample[j])])
+                n_loc += 1
                 n_regrasps += 1
             rel = _inv(T_w) @ T_o
-            dp = float(np.linalg.norm(rel[:3, 3] - T_ref_rel[:3, 3]))
+            dp = _norm(rel[:3, 3] - T_ref_rel[:3, 3])
             da = _angle(T_ref_rel[:3, :3].T @ rel[:3, :3])
             t_rel = (k - n_pre + 1) * p.dt
             record = k >= n_pre and (k - n_pre) % rec_every == 0 and phase != "regrasp"
             if failure is None:
-                lagging = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
+                lagging = _norm(T_w[:3, 3] - T_cmd[:3, 3]) > p.block_tol
                 n_lag = n_lag + 1 if lagging else 0
                 blocked = n_lag >= n_block
                 pressed = phase == "task" and any(
