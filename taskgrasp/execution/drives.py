@@ -157,6 +157,9 @@ class _JointDrive:
 
     def ramp(self, q_from, q_to, duration) -> None:
         self.q_from, self.q_to = np.asarray(q_from, float), np.asarray(q_to, float)
+        # the commands q_from + s (q_to - q_from) in Python floats: numpy's elementwise
+        # products and sums are the same IEEE operations
+        self._qf, self._dq = self.q_from.tolist(), (self.q_to - self.q_from).tolist()
         # fast enough to follow the ramp (min-jerk peak rate = 1.875 x mean)
         span = np.abs(self.q_to - self.q_from)
         self.vel_max = np.maximum([float(j.velocity) for j in self.hand.movable_joints],
@@ -169,9 +172,9 @@ class _JointDrive:
         self.opening = True
 
     def step(self, s) -> None:
-        q_cmd = (self.q_from + s * (self.q_to - self.q_from)).tolist()
+        qf, dq = self._qf, self._dq
         for i in range(self.hand.n_joints):
-            self._position(i, q_cmd[i], self._tau[i])
+            self._position(i, qf[i] + s * dq[i], self._tau[i])
         self._send()
 
     def _position(self, i, target, force) -> None:
@@ -331,13 +334,14 @@ class _BarrettDrive(_JointDrive):
         states = pb.getLinkStates(body, self._weight_links, physicsClientId=cid)
         for (li, w), st in zip(self._weights, states, strict=True):
             pb.applyExternalForce(body, li, w, st[0], pb.WORLD_FRAME, physicsClientId=cid)
-        q_cmd = (self.q_from + s * (self.q_to - self.q_from)).tolist()
+        qf, dq = self._qf, self._dq
         for i in self.spread:  # one target, each finger its half of the spread motor
-            self._position(i, q_cmd[i], 0.5 * self.lim.spread)
+            self._position(i, qf[i] + s * dq[i], 0.5 * self.lim.spread)
         if self.opening:
             for f in self.fingers:
-                self._position(f.proximal, q_cmd[f.proximal], self.lim.clutch_hold)
-                self._position(f.distal, q_cmd[f.distal], self.lim.distal)
+                p, d = f.proximal, f.distal
+                self._position(p, qf[p] + s * dq[p], self.lim.clutch_hold)
+                self._position(d, qf[d] + s * dq[d], self.lim.distal)
         else:
             rows = pb.getJointStates(body, self._proximal_links, physicsClientId=cid)
             for f, row in zip(self.fingers, rows, strict=True):

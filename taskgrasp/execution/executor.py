@@ -678,10 +678,14 @@ class Executor:
                 lagging = _norm(T_w[:3, 3] - T_cmd[:3, 3]) > p.block_tol
                 n_lag = n_lag + 1 if lagging else 0
                 blocked = n_lag >= n_block
-                pressed = phase == "task" and any(
-                    sum(c[9] for c in pb.getContactPoints(hand_body, e, physicsClientId=cid))
-                    > p.collision_force
-                    for e in env
+                pressed = (
+                    phase == "task"
+                    and bool(env)
+                    and any(
+                        sum(c[9] for c in pb.getContactPoints(hand_body, e, physicsClientId=cid))
+                        > p.collision_force
+                        for e in env
+                    )
                 )
                 if blocked or pressed:
                     failure, phase_fail, fail_time = "collision", phase, t_rel
