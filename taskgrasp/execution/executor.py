@@ -600,10 +600,11 @@ class Executor:
         # relocalisation), reused while unchanged
         T_sent = T_lift = T_task = None
         u_lift, task_key, n_loc = None, None, 0
+        ref_of = ref_t = ref_Rt = None
 
         for k in range(n_total):
             # --- phase and references
-            s_drive = _mj((k + 1) / n_close)
+            s_drive = _mj((k + 1) / n_close) if k < n_close else 1.0  # (_mj(u >= 1) = 1)
             if k < n_close:
                 phase = "close"
                 T_cmd = T_ww
@@ -670,8 +671,10 @@ class Executor:
                 n_loc += 1
                 n_regrasps += 1
             rel = _inv(T_w) @ T_o
-            dp = _norm(rel[:3, 3] - T_ref_rel[:3, 3])
-            da = _angle(T_ref_rel[:3, :3].T @ rel[:3, :3])
+            if T_ref_rel is not ref_of:  # the reference's views, taken once per reference
+                ref_of, ref_t, ref_Rt = T_ref_rel, T_ref_rel[:3, 3], T_ref_rel[:3, :3].T
+            dp = _norm(rel[:3, 3] - ref_t)
+            da = _angle(ref_Rt @ rel[:3, :3])
             t_rel = (k - n_pre + 1) * p.dt
             record = k >= n_pre and (k - n_pre) % rec_every == 0 and phase != "regrasp"
             if failure is None:

@@ -152,8 +152,9 @@ class _WristTurn:
 
     def update(self, R) -> None:
         if self.R_prev is not None:
-            self._steps.append(R @ self.R_prev.T)  # pybullet's R: valid rotations
+            self._steps.append(R @ self._R_prev_T)  # pybullet's R: valid rotations
         self.R_prev = np.array(R, float)
+        self._R_prev_T = self.R_prev.T
 
     def _totals(self) -> np.ndarray:
         """(n_steps, 3) the running sums of the per-step rotation vectors."""
