@@ -332,8 +332,9 @@ class _BarrettDrive(_JointDrive):
         pb, cid, body = self.pb, self.cid, self.body
         # the finger links' weights at their COMs (read first: forces do not move links)
         states = pb.getLinkStates(body, self._weight_links, physicsClientId=cid)
+        apply, world = pb.applyExternalForce, pb.WORLD_FRAME
         for (li, w), st in zip(self._weights, states, strict=True):
-            pb.applyExternalForce(body, li, w, st[0], pb.WORLD_FRAME, physicsClientId=cid)
+            apply(body, li, w, st[0], world, cid)  # (positional: its keywords cost ~40 %)
         qf, dq = self._qf, self._dq
         for i in self.spread:  # one target, each finger its half of the spread motor
             self._position(i, qf[i] + s * dq[i], 0.5 * self.lim.spread)
