@@ -200,6 +200,7 @@ class _Regrasp:
         self.fixture = None
         self.T0 = None
         self.centre = self.axis_w = None
+        self._T_back = None  # the turned-back wrist pose of this regrasp (close, settle)
 
     def step(self, stage, u, first, T_cmd, angle, axis_tool):
         """(wrist command (4, 4), drive fraction) of one step of ``stage`` (progress ``u``,
@@ -217,10 +218,13 @@ class _Regrasp:
                 self.drive.open(self.q_open, p.regrasp_open_time)
                 self.T0 = T_cmd.copy()
                 self.centre, self.axis_w = T_o[:3, 3], T_o[:3, :3] @ axis_tool
+                self._T_back = None
             return self.T0, _mj(u)
         if stage == "return":
             return _rotate_about(self.T0, self.centre, self.axis_w, -angle * _mj(u)), 1.0
-        T_back = _rotate_about(self.T0, self.centre, self.axis_w, -angle)
+        if self._T_back is None:  # the same pose on every close and settle step
+            self._T_back = _rotate_about(self.T0, self.centre, self.axis_w, -angle)
+        T_back = self._T_back
         if stage == "close":
             if first:
                 q_now = self.ex._joint_positions(self.drive.body)
