@@ -135,7 +135,7 @@ from taskgrasp.sim.autograsp import palm_direction
 from taskgrasp.sim.demonstration import _quat_to_R
 from taskgrasp.sim.environments import build_environment
 
-from ._pose import _T, _angle, _inv, _mj, _pb, _pq
+from ._pose import _T, _angle, _inv, _mj, _norm, _pb, _pq
 from .drives import (
     BarrettMotorLimits,
     _BarrettDrive,
@@ -237,6 +237,8 @@ class Executor:
         self.urdf.write_text(text, encoding="utf-8")
         self.tau_max = joint_torque_limits(hand, self.params.tip_force)
         self._obj_files: dict = {}
+        self._pb = pb
+        self._base: dict = {}  # body -> (position, quaternion) since the last step or reset
 
     # -------------------------------------------------------------- lifecycle
     def close(self) -> None:
@@ -335,15 +337,33 @@ class Executor:
             )
         pos_i, orn_i = pb.getDynamicsInfo(hand, -1, physicsClientId=cid)[3:5]
         self._T_base_inertial = _T(pos_i, orn_i)
+        self._T_inertial_base = _inv(self._T_base_inertial)
+        self._base = {}
         return body, hand, env
 
     def _set_wrist_reset(self, hand_body, T_world_wrist):
         pos, quat = _pq(T_world_wrist @ self._T_base_inertial)
-        _pb().resetBasePositionAndOrientation(hand_body, pos, quat, physicsClientId=self.cid)
+        self._pb.resetBasePositionAndOrientation(hand_body, pos, quat, physicsClientId=self.cid)
+        self._base = {}
+
+    def _base_state(self, body) -> tuple:
+        """``getBasePositionAndOrientation`` of ``body``, read once per physics step (the
+        cache is emptied by every step and reset: nothing else moves a body)."""
+        st = self._base.get(body)
+        if st is None:
+            st = self._base[body] = self._pb.getBasePositionAndOrientation(
+                body, physicsClientId=self.cid
+            )
+        return st
+
+    def _step(self) -> None:
+        """One physics step."""
+        self._pb.stepSimulation(physicsClientId=self.cid)
+        self._base = {}
 
     def _wrist(self, hand_body) -> np.ndarray:
-        pos, quat = _pb().getBasePositionAndOrientation(hand_body, physicsClientId=self.cid)
-        return _T(pos, quat) @ _inv(self._T_base_inertial)
+        pos, quat = self._base_state(hand_body)
+        return _T(pos, quat) @ self._T_inertial_base
 
     def _touch(self, hand_body, obj_body, T_ww, approach, backoff):
         """Back the wrist off (at most ``reach_tol``, 0.25 mm steps) until the hand touches
@@ -361,12 +381,12 @@ class Executor:
     def _apply_task_wrench(self, obj_body, w) -> None:
         """Apply the replayed wrench ``w`` (6,) (tool frame, about the COM) to the object for
         one step, and the environment's virtual force law (the socket thread) if any."""
-        pb, cid = _pb(), self.cid
-        pos_o, quat_o = pb.getBasePositionAndOrientation(obj_body, physicsClientId=cid)
+        pb, cid = self._pb, self.cid
+        pos_o, quat_o = self._base_state(obj_body)
         R_o = _quat_to_R(quat_o)
-        pb.applyExternalForce(obj_body, -1, list(R_o @ w[:3]), list(pos_o), pb.WORLD_FRAME,
-                              physicsClientId=cid)  # fmt: skip
-        pb.applyExternalTorque(obj_body, -1, list(R_o @ w[3:]), pb.WORLD_FRAME,
+        pb.applyExternalForce(obj_body, -1, (R_o @ w[:3]).tolist(), list(pos_o),
+                              pb.WORLD_FRAME, physicsClientId=cid)  # fmt: skip
+        pb.applyExternalTorque(obj_body, -1, (R_o @ w[3:]).tolist(), pb.WORLD_FRAME,
                                physicsClientId=cid)  # fmt: skip
         if self._environment is not None and self._environment.virtual is not None:
             v_o, w_o = pb.getBaseVelocity(obj_body, physicsClientId=cid)
@@ -576,10 +596,15 @@ class Executor:
         ang_tol = np.deg2rad(p.angle_tol_deg)
         n_lag, n_block = 0, max(1, round(p.block_time / p.dt))
         wrist_turn, n_regrasps = _WristTurn(), 0
+        # the last wrist command sent, the lift's and the task's (by sample and
+        # relocalisation), reused while unchanged
+        T_sent = T_lift = T_task = None
+        u_lift, task_key, n_loc = None, None, 0
+        ref_of = ref_t = ref_Rt = None
 
         for k in range(n_total):
             # --- phase and references
-            s_drive = _mj((k + 1) / n_close)
+            s_drive = _mj((k + 1) / n_close) if k < n_close else 1.0  # (_mj(u >= 1) = 1)
             if k < n_close:
                 phase = "close"
                 T_cmd = T_ww
@@ -589,8 +614,10 @@ class Executor:
             elif k < n_pre + n_lift + n_hold:
                 phase = "lift"
                 u = _mj((k - n_pre + 1) / max(n_lift, 1))
-                T_cmd = T_ww.copy()
-                T_cmd[2, 3] += p.lift_height * u
+                if u != u_lift:  # (the hold repeats u = 1)
+                    T_lift, u_lift = T_ww.copy(), u
+                    T_lift[2, 3] += p.lift_height * u
+                T_cmd = T_lift
             elif sched.stage[j := k - n_pre - n_lift - n_hold] != "move":
                 phase = "regrasp"
                 st = sched.strokes
@@ -607,7 +634,11 @@ class Executor:
                         T_tool0_wrist = _inv(T_o) @ self._wrist(hand_body)
                         T_world_task = (np.eye(4) if in_env else
                                         T_o @ _inv(disturbance.T_task_tool[0]))  # fmt: skip
-                    T_cmd = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
+                        n_loc += 1
+                    if task_key != (i, n_loc):  # (consecutive steps replay one sample)
+                        T_task = T_world_task @ disturbance.T_task_tool[i] @ T_tool0_wrist
+                        task_key = (i, n_loc)
+                    T_cmd = T_task
                 self._apply_task_wrench(obj_body, disturbance.wrench[i])
             if k == n_close:  # release the fixture: the object settles into the grasp
                 T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
@@ -615,41 +646,49 @@ class Executor:
             if k == n_pre:  # the grasp reference: the object pose in the wrist after settling
                 T_ref_rel = _inv(self._wrist(hand_body)) @ self._obj_pose(obj_body)
             if k >= n_pre or k == 0:
-                pos, quat = _pq(T_cmd @ self._T_base_inertial)
+                if T_cmd is not T_sent:  # the same command as the last step: its pose
+                    pos, quat = _pq(T_cmd @ self._T_base_inertial)
+                    T_sent = T_cmd
                 f_w = p.task_wrist_force if in_env and phase == "task" else p.wrist_max_force
                 pb.changeConstraint(wrist_c, pos, quat, maxForce=f_w,
                                     physicsClientId=cid)  # fmt: skip
             drive.step(s_drive)
-            pb.stepSimulation(physicsClientId=cid)
+            self._step()
             if k in frame_steps:
                 out_frames.append(((k - n_pre) * p.dt, phase, self._frame(obj_body, camera)))
             if k < n_close:
                 continue
             # --- monitor (while settling: against the pose at the release)
-            T_w = self._wrist(hand_body)
+            T_w, T_o = self._wrist(hand_body), self._obj_pose(obj_body)
             if phase in ("task", "regrasp"):
                 wrist_turn.update(T_w[:3, :3])
             if phase == "regrasp" and sched.stage[j] == "settle" and sched.u[j] >= 1.0:
                 # the regrasped tool: new slip reference, relocalised in the hand
-                T_o = self._obj_pose(obj_body)
                 T_ref_rel = _inv(T_w) @ T_o
                 T_tool0_wrist = _inv(T_o) @ T_w
                 if not in_env:
                     T_world_task = T_o @ _inv(disturbance.T_task_tool[int(sched.sample[j])])
+                n_loc += 1
                 n_regrasps += 1
-            rel = _inv(T_w) @ self._obj_pose(obj_body)
-            dp = float(np.linalg.norm(rel[:3, 3] - T_ref_rel[:3, 3]))
-            da = _angle(T_ref_rel[:3, :3].T @ rel[:3, :3])
+            rel = _inv(T_w) @ T_o
+            if T_ref_rel is not ref_of:  # the reference's views, taken once per reference
+                ref_of, ref_t, ref_Rt = T_ref_rel, T_ref_rel[:3, 3], T_ref_rel[:3, :3].T
+            dp = _norm(rel[:3, 3] - ref_t)
+            da = _angle(ref_Rt @ rel[:3, :3])
             t_rel = (k - n_pre + 1) * p.dt
             record = k >= n_pre and (k - n_pre) % rec_every == 0 and phase != "regrasp"
             if failure is None:
-                lagging = float(np.linalg.norm(T_w[:3, 3] - T_cmd[:3, 3])) > p.block_tol
+                lagging = _norm(T_w[:3, 3] - T_cmd[:3, 3]) > p.block_tol
                 n_lag = n_lag + 1 if lagging else 0
                 blocked = n_lag >= n_block
-                pressed = phase == "task" and any(
-                    sum(c[9] for c in pb.getContactPoints(hand_body, e, physicsClientId=cid))
-                    > p.collision_force
-                    for e in env
+                pressed = (
+                    phase == "task"
+                    and bool(env)
+                    and any(
+                        sum(c[9] for c in pb.getContactPoints(hand_body, e, physicsClientId=cid))
+                        > p.collision_force
+                        for e in env
+                    )
                 )
                 if blocked or pressed:
                     failure, phase_fail, fail_time = "collision", phase, t_rel
@@ -735,7 +774,7 @@ class Executor:
         return None if r.success else r.message
 
     def _obj_pose(self, body) -> np.ndarray:
-        pos, quat = _pb().getBasePositionAndOrientation(body, physicsClientId=self.cid)
+        pos, quat = self._base_state(body)
         return _T(pos, quat)
 
     def _frame(self, obj_body, camera) -> np.ndarray:
