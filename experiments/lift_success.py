@@ -1,6 +1,6 @@
 """Lift success of planned grasps in pybullet dynamics (dissertation Table 5, issues #9, #13).
 
-    taskgrasp run lift_success [trials=20] [n_jobs=2] [mu=0.9] [perturbation.position=0.01]
+    taskgrasp run lift_success [trials=10] [n_jobs=2] [mu=0.9] [perturbation.position=0.01]
     taskgrasp run lift_success power=full      # the full-power run (conf/power/full.yaml)
 
 Each object is planned once by the thumb/type-constrained planner (``taskgrasp.planning.plan``,

@@ -1,6 +1,6 @@
 """Task execution of task-based vs epsilon-based grasps in pybullet dynamics (Table 1, #9, #13).
 
-    taskgrasp run task_execution [seeds=20] [n_jobs=2] [budget.k_scale=1.0] [mu=0.9]
+    taskgrasp run task_execution [seeds=10] [n_jobs=2] [budget.k_scale=1.0] [mu=0.9]
     taskgrasp run task_execution power=full      # the full-power run (conf/power/full.yaml)
 
 SIMULATED; the dissertation's numbers are from its real robot. Design (issue #13):

@@ -14,7 +14,7 @@ experiment:
   name: lift_success
 hand: barrett
 n_jobs: 2            # worker processes (one object per job)
-trials: 20           # per object (the dissertation's 10)
+trials: 10           # per object, as the dissertation (power=full runs 50)
 mu: 0.9              # friction: the planner's plan(mu=) AND the executor's params.friction
 objects: [beer_bottle, headphones, mug, frying_pan, square_bowl, cup, power_drill, torus,
           onion, spoon]   # torus = the ring-shaped tape (the library has no tape roll)

@@ -17,8 +17,9 @@ experiment:
 hand: barrett
 n_jobs: 2            # worker processes (planning: one task per job; execution: one grasp and
                      # condition per job)
-seeds: 20            # paired seeds per grasp and condition (seed i: the same pose error and
-                     # demonstration for every grasp of a task)
+seeds: 10            # paired seeds per grasp and condition (seed i: the same pose error and
+                     # demonstration for every grasp of a task); 10 keeps the main job short,
+                     # power=full runs 50
 per_arm: 3           # distinct grasps per arm: top by Q (task-based), top by epsilon
 mu: 0.9              # friction: the planner's plan(mu=) AND the executor's params.friction
 budget:
@@ -32,7 +33,7 @@ slip:                # judged post hoc from each trial's largest recorded slip (
   grid: [[10.0, 10.0], [15.0, 12.5], [20.0, 15.0], [30.0, 20.0]]
 sensitivity:         # re-simulated: the top `grasps` pairs, `seeds` seeds
   grasps: 1
-  seeds: 10
+  seeds: 5
   pose_scale: [0.0, 0.5, 1.0]   # x the perturbation below (1.0 = the main run)
   mu: [0.6]          # more mu values, each planned and executed anew (mu above = the main run)
   k_scale: [3.0, 10.0]  # more force budgets for the main search's grasps (holds check, wrench
