@@ -257,10 +257,11 @@ def benchmark_batch(
 ) -> list[dict]:
     """Batch of random force-closure grasps: serial vs ``workers`` in each backend.
 
-    Serial is ``workers=1`` (BLAS limited to one thread, as inside the pools). ``"processes"``
-    starts a forkserver pool inside every call (start-up included); ``"processes_warm"``
-    reuses one pool passed as ``executor`` (start-up excluded). ``identical`` checks every
-    metric array against the serial result bit for bit (NaN == NaN).
+    The serial run and every backend are timed interleaved in one median (one serial time
+    for all rows). Serial is ``workers=1`` (BLAS limited to one thread, as inside the
+    pools). ``"processes"`` starts a forkserver pool inside every call (start-up included);
+    ``"processes_warm"`` reuses one pool passed as ``executor`` (start-up excluded).
+    ``identical`` checks every metric array against the serial result bit for bit (NaN == NaN).
     """
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
@@ -271,27 +272,25 @@ def benchmark_batch(
     kk = k0(W, 20.0)
     kw = dict(char_length=CHAR_LENGTH, k=kk)
     serial = evaluate_grasps(grasps, W, **kw)
+    ctx = multiprocessing.get_context("forkserver" if os.name == "posix" else "spawn")
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    par_kws = {
+        b: dict(workers=workers, executor=pool)
+        if b == "processes_warm"
+        else dict(workers=workers, backend=b)
+        for b in backends
+    }
+    try:
+        pars = {b: evaluate_grasps(grasps, W, **par_kws[b], **kw) for b in backends}  # warm-up
+        # one interleaved median: the serial reference is the same for every backend's row
+        fns = {"serial": lambda: evaluate_grasps(grasps, W, **kw)}
+        for b in backends:
+            fns[b] = lambda par_kw=par_kws[b]: evaluate_grasps(grasps, W, **par_kw, **kw)
+        t = median_times(fns, repeats)
+    finally:
+        pool.shutdown()
     rows = []
-    for backend in backends:
-        pool = None
-        if backend == "processes_warm":
-            ctx = multiprocessing.get_context("forkserver" if os.name == "posix" else "spawn")
-            pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
-            par_kw = dict(workers=workers, executor=pool)
-        else:
-            par_kw = dict(workers=workers, backend=backend)
-        try:
-            par = evaluate_grasps(grasps, W, **par_kw, **kw)  # also the warm-up
-            t = median_times(
-                {
-                    "serial": lambda: evaluate_grasps(grasps, W, **kw),
-                    "parallel": lambda par_kw=par_kw: evaluate_grasps(grasps, W, **par_kw, **kw),
-                },
-                repeats,
-            )
-        finally:
-            if pool is not None:
-                pool.shutdown()
+    for backend, par in pars.items():
         same = all(
             np.array_equal(getattr(serial, a), getattr(par, a), equal_nan=True)
             for a in ("epsilon_l1", "volume", "k_min", "coverage", "force_closure", "n_facets")
@@ -306,10 +305,10 @@ def benchmark_batch(
                 "workers": workers,
                 "cpu_count": os.cpu_count(),
                 "t_serial_s": t["serial"],
-                "t_parallel_s": t["parallel"],
-                "speedup": t["serial"] / t["parallel"],
+                "t_parallel_s": t[backend],
+                "speedup": t["serial"] / t[backend],
                 "grasps_per_s_serial": n_grasps / t["serial"],
-                "grasps_per_s_parallel": n_grasps / t["parallel"],
+                "grasps_per_s_parallel": n_grasps / t[backend],
                 "identical": bool(same),
                 "repeats": repeats,
             }
