@@ -5,14 +5,22 @@
 One candidate = wrist pose -> autograsp (kinematic closing in pybullet) -> contacts -> L1
 epsilon (mu 0.9, 8-edge pyramids, dissertation 6.4.2). Wrist poses: palm poses sampled around
 each object (seeded), each moved to contact with ``approach`` before timing (approach is timed
-separately). For the Barrett and Shadow hands on three objects: candidates/s in one process,
+separately); for the parallel jaw, antipodal pad placements
+(:func:`taskgrasp.planning.antipodal.antipodal_wrist_poses`, the open jaw centred on a pair of
+opposite surface points, one random approach angle per pair, ``benchmark.jaw_clearance``), its
+pads scored as soft fingers (``PAD_TORSION``) as its planner does: the palm sampler gives the
+jaw almost no two-pad grasp. The jaw's library objects are ``benchmark.objects_by_hand``
+(the box instead of the sphere, which its pads cannot span without the body hitting it).
+For the Barrett, Shadow and jaw on three objects: candidates/s in one process,
 the share of the time spent in autograsp (the peer in the same run: the wrench-space hull of
 the same contacts), and the rate with 2 worker processes (each with its own pybullet client)
 against one. ``rate_1proc_hull_always`` is the same poses with the hull built for every grasp
 (``closure_pretest=False``, the path before issue #18), the peer of the exact closure
 pre-test in the same run, with the largest epsilon difference between the two.
 Goal (issue #4): >= 300 Barrett candidates/s per core on primitive objects
-(issue #18: Barrett >= 350, Shadow >= 150 on primitives and >= 80 on scanned meshes).
+(issue #18, :data:`GOALS`: Barrett >= 350, Shadow >= 150 on primitives and >= 80 on scanned
+meshes, parallel jaw >= 500 on primitives). ``two_contact_frac``: candidates closed with
+exactly two contacts.
 
 Profile (issue #18): the same poses evaluated once more in this process under
 :func:`taskgrasp.sim.profiling.profile_candidates`, which splits a candidate into pybullet
@@ -45,6 +53,12 @@ PRIMITIVES = ("sphere", "box", "cylinder", "torus", "cone")
 #: Candidates of the dissertation's tote-tool search (METHOD.md section 4; section 6.3.2).
 TOTE_CANDIDATES = 40_250
 _STATE: dict = {}
+#: Goals of issue #18 per core on a quiet machine (primitives / scanned meshes).
+GOALS = {
+    "barrett": ">= 350 primitives, >= 200 scans",
+    "shadow": ">= 150 primitives, >= 80 scans",
+    "parallel_jaw": ">= 500 primitives",
+}
 
 
 def _object(spec: str):
@@ -75,14 +89,36 @@ def _models(hand_name: str, obj_name: str):
     return _STATE[key]
 
 
+def _hand_kwargs(hand) -> dict:
+    """The pre-grasp and contact model of a hand's candidates: the jaw starts open and its
+    pads are soft fingers (:data:`~taskgrasp.planning.antipodal.PAD_TORSION`, as its planner
+    scores them); the other hands start at ``zero()`` with hard fingers."""
+    from taskgrasp.planning.antipodal import PAD_TORSION
+
+    if hand.name == "parallel_jaw":
+        return {"q_start": hand.upper.copy(), "torsional_friction": PAD_TORSION}
+    return {"q_start": None, "torsional_friction": None}
+
+
 def _evaluate(hand_name: str, obj_name: str, poses: np.ndarray, pretest: bool = True):
     """Signed epsilon (NaN for a failure) of every wrist pose; in the calling process.
     ``pretest=False``: the wrench-space hull for every grasp (the path before issue #18)."""
     from taskgrasp.sim import evaluate_candidate
 
     hand, obj = _models(hand_name, obj_name)
+    kw = _hand_kwargs(hand)
     return np.array(
-        [evaluate_candidate(hand, obj, T, closure_pretest=pretest)[1].epsilon for T in poses]
+        [
+            evaluate_candidate(
+                hand,
+                obj,
+                T,
+                kw["q_start"],
+                torsional_friction=kw["torsional_friction"],
+                closure_pretest=pretest,
+            )[1].epsilon
+            for T in poses
+        ]
     )
 
 
@@ -91,11 +127,17 @@ def _warm(hand_name: str, obj_name: str, pose: np.ndarray) -> int:
     return os.getpid()
 
 
-def _candidate_poses(hand_name, obj_name, n, rng):
+def _candidate_poses(hand_name, obj_name, n, rng, jaw_clearance=0.002):
+    """Up to ``n`` wrist poses and the sampling time per candidate (s): palm poses moved to
+    contact for the Barrett and Shadow, antipodal pad placements for the parallel jaw."""
+    from taskgrasp.planning.antipodal import antipodal_wrist_poses
     from taskgrasp.sim import approach, sample_palm_poses, wrist_from_palm
 
     hand, obj = _models(hand_name, obj_name)
     t0 = time.perf_counter()
+    if hand.name == "parallel_jaw":
+        poses = antipodal_wrist_poses(hand, obj, rng, n, clearance=jaw_clearance)
+        return poses, (time.perf_counter() - t0) / n
     poses = []
     for T_palm in sample_palm_poses(obj, rng, n):
         T = approach(hand, obj, wrist_from_palm(hand, T_palm))
@@ -116,16 +158,22 @@ def _profile(hand_name: str, obj_name: str, poses: np.ndarray):
     return eps, prof
 
 
-def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> tuple[dict, list[dict]]:
+def bench_pair(
+    hand_name, obj_name, n, rng, pool, workers, jaw_clearance=0.002
+) -> tuple[dict | None, list[dict]]:
     """Rates of one hand on one object (one process and ``workers`` processes) and the
-    per-stage profile rows of one candidate."""
+    per-stage profile rows of one candidate; ``(None, [])`` when no candidate pose exists
+    (the jaw cannot span the object)."""
     from taskgrasp.sim import autograsp
 
     hand, obj = _models(hand_name, obj_name)
-    poses, t_approach = _candidate_poses(hand_name, obj_name, n, rng)
+    poses, t_approach = _candidate_poses(hand_name, obj_name, n, rng, jaw_clearance)
+    if len(poses) < max(workers, 2):
+        return None, []
     _evaluate(hand_name, obj_name, poses[:2])  # load hand + object in this client
+    q_start = _hand_kwargs(hand)["q_start"]
     t0 = time.perf_counter()
-    results = [autograsp(hand, obj, T) for T in poses]
+    results = [autograsp(hand, obj, T, q_start) for T in poses]
     t_auto = (time.perf_counter() - t0) / len(poses)
     t0 = time.perf_counter()
     eps = _evaluate(hand_name, obj_name, poses)
@@ -154,6 +202,7 @@ def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> tuple[dict, list[d
         "force_closure_frac": float(np.mean(np.nan_to_num(eps, nan=-1.0) > 0)),
         "failed": int(sum(v for k, v in failures.items() if k != "ok")),
         "mean_contacts": float(np.mean([len(r.contacts) for r in results])),
+        "two_contact_frac": float(np.mean([len(r.contacts) == 2 for r in results])),
         "ms_approach": 1e3 * t_approach,
         "ms_autograsp": 1e3 * t_auto,
         "ms_candidate": 1e3 * t_one / len(poses),
@@ -176,10 +225,12 @@ def bench_pair(hand_name, obj_name, n, rng, pool, workers) -> tuple[dict, list[d
     return row, stages
 
 
-def object_specs(b) -> list[str]:
-    """The library objects, then the scanned meshes found (paths); prints a line for scans
+def object_specs(b, hand_name: str | None = None) -> list[str]:
+    """The library objects (``benchmark.objects_by_hand[hand_name]`` when given, else
+    ``benchmark.objects``), then the scanned meshes found (paths); prints a line for scans
     skipped because the folder or a file is absent."""
-    specs = list(b.objects)
+    by_hand = b.get("objects_by_hand") or {}
+    specs = list(by_hand.get(hand_name) or b.objects)
     scans = list(b.get("scans") or [])
     if not scans:
         return specs
@@ -213,13 +264,18 @@ def main(cfg: DictConfig) -> None:
     rows, stage_rows = [], []
     with tracked_run(cfg) as run:
         run.label_source("simulated")
-        specs = object_specs(b)
         ctx = multiprocessing.get_context("fork")
+        clearance = float(b.get("jaw_clearance", 0.002))
         with ProcessPoolExecutor(max_workers=b.workers, mp_context=ctx) as pool:
             for hand_name in b.hands:
                 n = int(b.candidates[hand_name]) // (10 if b.quick else 1)
-                for spec in specs:
-                    row, stages = bench_pair(hand_name, spec, max(n, 4), rng, pool, b.workers)
+                for spec in object_specs(b, hand_name):
+                    row, stages = bench_pair(
+                        hand_name, spec, max(n, 4), rng, pool, b.workers, clearance
+                    )
+                    if row is None:
+                        print(f"{hand_name} on {object_name(spec)}: no candidate pose, skipped")
+                        continue
                     rows.append(row)
                     stage_rows += stages
                     print(f"{hand_name} on {row['object']}: {row['rate_1proc']:.0f} candidates/s")
@@ -245,10 +301,12 @@ def main(cfg: DictConfig) -> None:
         )
         run.log_table(context, "dissertation_context")
         shadow = table[table["hand"] == "shadow"]
+        jaw = table[(table["hand"] == "parallel_jaw") & table["primitive"]]
         metrics = {
             "barrett_primitive_rate_per_core_min": barrett["rate_1proc"].min(),
             "barrett_primitive_rate_per_core_mean": barrett["rate_1proc"].mean(),
             "shadow_rate_per_core_mean": shadow["rate_1proc"].mean(),
+            "parallel_jaw_primitive_rate_per_core_mean": jaw["rate_1proc"].mean(),
             "barrett_autograsp_ms_mean": barrett["ms_autograsp"].mean(),
             "speedup_min": table["speedup"].min(),
             "results_identical": float(table["identical"].all()),
@@ -262,13 +320,23 @@ def main(cfg: DictConfig) -> None:
             print(table.to_string(index=False, float_format="%.3g"))
             print("Profile of one candidate (ms per candidate, mean over the hand's objects):")
             print(summary.to_string(index=False, float_format="%.3g"))
-        print(
-            f"Barrett on primitives: {metrics['barrett_primitive_rate_per_core_min']:.0f}-"
-            f"{barrett['rate_1proc'].max():.0f} candidates/s per core (goal 300); autograsp "
-            f"{metrics['barrett_autograsp_ms_mean']:.2f} ms of each candidate; {b.workers} "
-            f"workers >= {metrics['speedup_min']:.2f}x one"
-            + ("  [quick: sizes too small to mean anything]" if b.quick else "")
-        )
+        if len(barrett):
+            print(
+                f"Barrett on primitives: {metrics['barrett_primitive_rate_per_core_min']:.0f}-"
+                f"{barrett['rate_1proc'].max():.0f} candidates/s per core (goal 300); autograsp "
+                f"{metrics['barrett_autograsp_ms_mean']:.2f} ms of each candidate; {b.workers} "
+                f"workers >= {metrics['speedup_min']:.2f}x one"
+                + ("  [quick: sizes too small to mean anything]" if b.quick else "")
+            )
+        for hand_name, goal in GOALS.items():
+            part = table[table["hand"] == hand_name]
+            if len(part):
+                print(
+                    f"{hand_name} candidates/s per core (issue #18 goals: {goal}): "
+                    + ", ".join(
+                        f"{r['object']} {r['rate_1proc']:.0f}" for r in part.to_dict("records")
+                    )
+                )
 
 
 if __name__ == "__main__":

@@ -57,6 +57,7 @@ __all__ = [
     "pad_evaluator",
     "antipodal_pairs",
     "antipodal_search",
+    "antipodal_wrist_poses",
     "check_jaw_type",
     "jaw_poses",
     "ray_exit",
@@ -242,6 +243,65 @@ def _open_collides(hand, obj, T, q, tol: float = CONTACT_TOL) -> bool:
     lh.set_wrist(T)
     lh.set_q(q)
     return lh.gap(ob, 2 * tol) < -tol
+
+
+def antipodal_wrist_poses(
+    hand,
+    obj,
+    rng: np.random.Generator,
+    n: int,
+    *,
+    mu: float = 0.9,
+    clearance: float = 0.005,
+    n_points: int | None = None,
+    max_rounds: int = 10,
+) -> np.ndarray:
+    """Up to ``n`` wrist poses of the open parallel jaw centred on antipodal pairs.
+
+    Each pair of :func:`antipodal_pairs` (most antipodal first, ``n_points`` surface samples
+    per round, default ``2 n``) gets one approach angle drawn uniformly in ``[0, 2 pi)`` about
+    its axis (:func:`jaw_poses`); a pose whose open hand (``hand.upper``) overlaps the object
+    is skipped, as in :func:`antipodal_search`. Rounds repeat until ``n`` poses or
+    ``max_rounds``. Used to benchmark candidate evaluation with candidates that are real
+    two-pad grasps (a palm pose sampler gives the jaw almost none).
+
+    Parameters
+    ----------
+    hand : HandModel
+        The parallel jaw.
+    obj : ObjectModel
+    rng : numpy.random.Generator
+        Surface samples and approach angles.
+    n : int
+        Poses wanted.
+    mu : float
+        Friction of the antipodal test.
+    clearance : float
+        Room (m) between each open pad and its contact (pairs wider than the stroke minus
+        ``2 clearance`` are skipped).
+
+    Returns
+    -------
+    (k, 4, 4) array
+        ``T_object_wrist`` poses (m), ``k <= n``, in pair order.
+    """
+    if hand.name != "parallel_jaw":
+        raise PlanningInputError(
+            f"antipodal wrist poses place a parallel jaw; found hand {hand.name!r}."
+        )
+    q_open = hand.upper.copy()
+    max_width = float(hand.extra["stroke"]) - 2 * clearance
+    out: list[np.ndarray] = []
+    for _ in range(max_rounds):
+        pairs = antipodal_pairs(obj, rng, n_points or 2 * n, mu=mu, max_width=max_width)
+        for pair in pairs:
+            T = jaw_poses(hand, pair, [rng.uniform(0.0, 2 * np.pi)])[0]
+            if _open_collides(hand, obj, T, q_open):
+                continue
+            out.append(T)
+            if len(out) >= n:
+                return np.array(out)
+    return np.array(out).reshape(-1, 4, 4)
 
 
 def pad_evaluator(hand, obj, grasp_type, task=None, **kwargs) -> Evaluator:

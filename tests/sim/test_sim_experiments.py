@@ -45,6 +45,24 @@ def test_benchmark_sim_parallel_equals_serial_and_finds_force_closure(experiment
     assert (table["pybullet_calls"] >= 2).all()
 
 
+def test_benchmark_sim_jaw_candidates_are_two_pad_force_closure_grasps(experiment):
+    run = _run(
+        experiment,
+        "benchmark_sim",
+        "benchmark.quick=true",
+        "benchmark.hands=[parallel_jaw]",
+        "benchmark.objects_by_hand.parallel_jaw=[box]",
+        "benchmark.scans=[]",
+        "benchmark.candidates.parallel_jaw=300",
+    )
+    (row,) = _table(run, "candidates_per_second").to_dict("records")
+    assert row["hand"] == "parallel_jaw" and row["object"] == "box" and row["candidates"] == 30
+    assert row["two_contact_frac"] >= 0.8  # antipodal pads, not the palm sampler's misses
+    assert row["force_closure_frac"] >= 0.9 and row["failed"] == 0
+    assert row["identical"]
+    assert run.data.metrics["parallel_jaw_primitive_rate_per_core_mean"] > 0.0
+
+
 def test_grasp_renders_logs_a_force_closure_grasp_and_its_scenes(experiment):
     run = _run(
         experiment,
