@@ -12,7 +12,9 @@ off. The stages (exclusive times, their sum is the candidate's wall time):
 - ``wrenches``: friction pyramids and primitive wrenches
   (:func:`~taskgrasp.wrench.grasp_matrix.primitive_wrenches`);
 - ``hull``: the 6-D wrench-space hull (:func:`~taskgrasp.wrench.hull.convex_hull_facets`: rank
-  test, qhull, facet deduplication) and the exact closure pre-test
+  test, qhull, facet deduplication; on the candidate path
+  :func:`~taskgrasp.wrench.hull.qhull_hull` and
+  :func:`~taskgrasp.wrench.hull.min_facet_offset`) and the exact closure pre-test
   (:func:`~taskgrasp.wrench.hull.origin_separation`);
 - ``metrics``: the rest of :func:`~taskgrasp.sim.contacts.grasp_quality` (epsilon, force
   closure, validation);
@@ -59,6 +61,8 @@ _LIBRARY = (
     (_gws, "convex_hull_facets", "hull"),
     (_gws, "origin_separation", "hull"),
     (_gws, "check_full_rank", "hull"),
+    (_gws, "qhull_hull", "hull"),
+    (_gws, "min_facet_offset", "hull"),
 )
 
 

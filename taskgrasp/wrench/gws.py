@@ -40,7 +40,14 @@ from scipy.optimize import nnls
 from ._validate import float_array, positive_float, wrenches6
 from .errors import DegenerateGraspError, WrenchInputError
 from .grasp_matrix import primitive_wrenches
-from .hull import check_full_rank, convex_hull_facets, minkowski_sum_vertices, origin_separation
+from .hull import (
+    check_full_rank,
+    convex_hull_facets,
+    min_facet_offset,
+    minkowski_sum_vertices,
+    origin_separation,
+    qhull_hull,
+)
 
 __all__ = [
     "MEMBERSHIP_RTOL",
@@ -372,6 +379,13 @@ def l1_epsilon(primitive, *, char_length: float | None = None) -> tuple[float, b
     the hull's. One more difference: a non-closure grasp whose hull qhull cannot build (both
     option sets failing, full rank) gets its separation instead of ``reason="qhull"``.
 
+    A grasp that needs the hull is not built as a :class:`GraspWrenchSpace`: the rank is
+    tested once, and the epsilon (the smallest facet offset when it is >= 0) comes from
+    :func:`~taskgrasp.wrench.hull.min_facet_offset` on the same qhull hull, which
+    deduplicates only the facets near the minimum; epsilon and force closure are the
+    GraspWrenchSpace's bit for bit (tested). A negative smallest offset (the origin outside,
+    within ``SEPARATION_RTOL`` of the hull) builds the GraspWrenchSpace for its nearest point.
+
     Parameters
     ----------
     primitive : array_like, shape (n, e, 6)
@@ -394,10 +408,16 @@ def l1_epsilon(primitive, *, char_length: float | None = None) -> tuple[float, b
     """
     w = _checked_primitive(primitive, "l1")
     pts = w.reshape(-1, 6)
-    check_full_rank(pts, "l1 grasp wrench space")
+    what = "l1 grasp wrench space"
+    rank = check_full_rank(pts, what)
     delta = origin_separation(pts)
     if delta is not None:
         return -delta, False
+    # the origin inside or near the boundary: the GWS's epsilon is its smallest facet offset
+    bmin = min_facet_offset(qhull_hull(pts, what=what, rank=rank))
+    if bmin >= 0.0:
+        scale = float(np.sqrt(np.max(np.einsum("ij,ij->i", pts, pts))))
+        return bmin, bool(bmin > ORIGIN_RTOL * scale)
     gws = GraspWrenchSpace.from_primitive_wrenches(w, norm="l1", char_length=char_length)
     return float(gws.epsilon), bool(gws.force_closure)
 

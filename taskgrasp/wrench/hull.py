@@ -36,8 +36,10 @@ __all__ = [
     "check_full_rank",
     "convex_hull_facets",
     "extreme_points",
+    "min_facet_offset",
     "minkowski_sum_vertices",
     "origin_separation",
+    "qhull_hull",
 ]
 
 #: Singular values below RANK_RTOL * (largest singular value) count as zero in rank tests.
@@ -181,23 +183,9 @@ def convex_hull_facets(points: np.ndarray, *, what: str = "wrench points") -> Hu
     """
     rank = check_full_rank(points, what)
     d = points.shape[1]
-    try:
-        hull = _qhull(points)
-    except QhullError as exc:
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else repr(exc)
-        raise DegenerateGraspError(
-            f"{what}: qhull failed on {len(points)} points in {d}-D ({first}). The points are "
-            "(nearly) degenerate; perturb or add contacts.",
-            reason="qhull",
-            rank=rank,
-        ) from exc
+    hull = qhull_hull(points, what=what, rank=rank)
     eq = hull.equations
-    scale = np.ones(d + 1)
-    scale[d] = max(float(np.max(np.abs(eq[:, d]))), 1e-300)
-    q = np.ascontiguousarray(np.round(eq / (DEDUP_ATOL * scale)).astype(np.int64))
-    rows = q.view(np.dtype((np.void, q.dtype.itemsize * q.shape[1]))).ravel()
-    _, keep = np.unique(rows, return_index=True)
-    keep.sort()
+    keep = _first_of_each(_dedup_keys(eq))
     eq = eq[keep]
     return HullFacets(
         normals=np.ascontiguousarray(eq[:, :d]),
@@ -205,6 +193,63 @@ def convex_hull_facets(points: np.ndarray, *, what: str = "wrench points") -> Hu
         volume=float(hull.volume),
         hull=hull,
     )
+
+
+def qhull_hull(points: np.ndarray, *, what: str = "wrench points", rank: int) -> ConvexHull:
+    """The qhull hull of full-dimensional ``points`` (p, d) whose affine ``rank`` (= d) the
+    caller has checked (:func:`check_full_rank`): :data:`FAST_QHULL_OPTIONS` first, scipy's
+    default on a precision error, :class:`DegenerateGraspError` (``reason="qhull"``) when both
+    fail."""
+    try:
+        return _qhull(points)
+    except QhullError as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else repr(exc)
+        raise DegenerateGraspError(
+            f"{what}: qhull failed on {len(points)} points in {points.shape[1]}-D ({first}). "
+            "The points are (nearly) degenerate; perturb or add contacts.",
+            reason="qhull",
+            rank=rank,
+        ) from exc
+
+
+def _dedup_keys(eq: np.ndarray) -> np.ndarray:
+    """Integer keys (K, d + 1) of facet equations ``eq`` on the :data:`DEDUP_ATOL` grid (normals
+    absolute, offsets relative to the largest offset): equal keys = one hyperplane."""
+    d = eq.shape[1] - 1
+    scale = np.ones(d + 1)
+    scale[d] = max(float(np.max(np.abs(eq[:, d]))), 1e-300)
+    return np.ascontiguousarray(np.round(eq / (DEDUP_ATOL * scale)).astype(np.int64))
+
+
+def _first_of_each(q: np.ndarray) -> np.ndarray:
+    """Sorted indices of the first row of each distinct row of ``q`` (K, c) int64."""
+    rows = q.view(np.dtype((np.void, q.dtype.itemsize * q.shape[1]))).ravel()
+    _, keep = np.unique(rows, return_index=True)
+    keep.sort()
+    return keep
+
+
+def min_facet_offset(hull: ConvexHull) -> float:
+    """``min(convex_hull_facets(points).offsets)`` of the same qhull ``hull``, bit for bit,
+    deduplicating only the facets near the minimum.
+
+    :func:`convex_hull_facets` keeps the first of each group of facets with equal
+    :data:`DEDUP_ATOL` keys, and members of a group differ by less than one grid step ``g``
+    (``DEDUP_ATOL`` x the largest offset) in offset. So the kept minimum lies below
+    ``b_min + g`` (the kept member of the smallest offset's group), and a facet that is first
+    of its group among the facets below ``b_min + 4 g`` but not among all facets has an
+    earlier duplicate above ``b_min + 4 g``, hence an offset above ``b_min + 3 g``: the minimum
+    over those first members is the kept minimum. Deduplicating the few facets near the
+    minimum instead of all of them (~1,000 for 4 contacts x 8 edges in 6-D) saves ~0.4 ms.
+    """
+    eq = hull.equations
+    d = eq.shape[1] - 1
+    b = -eq[:, d]
+    scale = np.ones(d + 1)  # as _dedup_keys, so the keys of these rows are the same
+    scale[d] = max(float(np.max(np.abs(eq[:, d]))), 1e-300)
+    near = np.flatnonzero(b <= float(np.min(b)) + 4.0 * DEDUP_ATOL * scale[d])
+    q = np.ascontiguousarray(np.round(eq[near] / (DEDUP_ATOL * scale)).astype(np.int64))
+    return float(np.min(b[near[_first_of_each(q)]]))
 
 
 def _qhull(points: np.ndarray) -> ConvexHull:

@@ -84,3 +84,51 @@ def test_origin_separation_is_the_distance_to_a_simplex_and_none_inside():
     centred = np.vstack([np.eye(6), -np.eye(6)])  # the cross-polytope around the origin
     assert origin_separation(centred) is None
     assert origin_separation(np.vstack([np.eye(6), np.zeros((1, 6))])) is None  # origin a vertex
+
+
+def _symmetric_grasps():
+    """Grasps whose hulls have many coplanar (duplicated after 'Qt') facets: contacts at the
+    vertices of a regular polygon or an octahedron, normals exactly inward."""
+    out = []
+    for k in (3, 4, 6):
+        a = 2 * np.pi * np.arange(k) / k
+        p = np.column_stack([np.cos(a), np.sin(a), np.zeros(k)])
+        for mu in (0.3, 0.9):
+            out.append(primitive_wrenches(p, -p, char_length=1.0, mu=mu, m=8))
+    p = np.vstack([np.eye(3), -np.eye(3)])
+    out.append(primitive_wrenches(p, -p, char_length=1.0, mu=0.5, m=4))
+    out.append(primitive_wrenches(p, -p, char_length=1.0, mu=0.5, m=8, torsional_friction=0.1))
+    return out
+
+
+def test_min_facet_offset_is_the_deduplicated_minimum_bit_for_bit():
+    """min_facet_offset(hull) == min(convex_hull_facets(points).offsets) exactly, on hulls
+    with and without duplicated facets."""
+    from taskgrasp.wrench.hull import (
+        check_full_rank,
+        convex_hull_facets,
+        min_facet_offset,
+        qhull_hull,
+    )
+
+    grasps = _symmetric_grasps() + _random_grasps(11, 80)
+    duplicated = 0
+    for w in grasps:
+        pts = w.reshape(-1, 6)
+        try:
+            rank = check_full_rank(pts)
+        except DegenerateGraspError:
+            continue
+        hull = qhull_hull(pts, rank=rank)
+        facets = convex_hull_facets(pts)
+        duplicated += len(facets.offsets) < len(hull.equations)
+        assert min_facet_offset(hull) == float(np.min(facets.offsets))
+    assert duplicated >= 8  # the symmetric grasps exercise the deduplication
+
+
+def test_l1_epsilon_equals_the_hull_path_on_symmetric_grasps():
+    """The candidate path (no GraspWrenchSpace, deduplication near the minimum only): epsilon
+    and force closure bit for bit the GraspWrenchSpace's on force-closure grasps."""
+    pairs = [(_reference(w), _new(w)) for w in _symmetric_grasps()]
+    assert all(ref[1] for ref, _ in pairs)  # all force closure
+    assert all(new == ref for ref, new in pairs)
