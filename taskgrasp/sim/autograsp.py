@@ -25,7 +25,10 @@ Each hand is split into *chains* (fingers), each closed along a path ``q_chain(s
 
 Each step is *conservative advancement*: every moving point of a link moves at most
 ``sum_k |dq_k/ds| R_k`` per unit ``s`` (``R_k`` bounds the distance of the link's shapes from
-joint ``k``'s axis), so advancing by ``gap / speed`` cannot pass through the object. A link is
+joint ``k``'s axis), so advancing by ``gap / speed`` cannot pass through the object. The same
+bound makes most gap queries unnecessary: a link whose last gap, less its motion since, cannot
+touch and cannot set the step is not queried (:data:`LAZY_GAPS`; the steps and contacts are
+those of querying every link, bit for bit against the frozen reference). A link is
 in contact when its gap is below ``contact_tol``. Collisions between the hand's own links are
 checked only with ``self_collision=True``.
 
@@ -68,6 +71,14 @@ FAILURES = ("initial_collision", "no_contact")
 CONTACT_TOL = 5e-4
 #: Largest gap measured (m); farther links advance by this much per step.
 QUERY_DIST = 0.05
+#: Slack (m) on the gap bounds of :meth:`_Closing.lazy_object_gaps`: a link's gap is
+#: re-measured unless its bound clears the decision by this much (far above pybullet's
+#: distance error, far below a step).
+GAP_MARGIN = 1e-4
+#: Leave out the gap queries that cannot change a step (:meth:`_Closing.lazy_object_gaps`;
+#: without self-collision checks). False: every moving link queried every step (the path
+#: before issue #18; the same results, tested).
+LAZY_GAPS = True
 #: With self-collision checks, a link may always move this far per step (m; thinner than any
 #: link, so it cannot pass through one); an overlap is then undone by bisection.
 SELF_STEP = 0.004
@@ -357,6 +368,7 @@ class _Closing:
     tol: float
     query: float
     others: list | None = None
+    lazy: bool = True
 
     def __post_init__(self):
         self.joints = list(self.ch.joints)
@@ -398,6 +410,44 @@ class _Closing:
             rows = gcp(body, self.ob, self.query, linkIndexA=self.link_ids[i], physicsClientId=cid)
             out.append(min((r[8] for r in rows), default=self.query))
         return out
+
+    def lazy_object_gaps(self, bound: dict) -> list:
+        """:meth:`object_gaps` with the queries that cannot change the step left out.
+
+        ``bound`` maps chain links to a lower bound of the gap :meth:`object_gaps` would
+        report now (the last measured gap minus the link's speed bound times the ``s`` moved
+        since, kept by :meth:`close`). A link is queried when it has no bound, when its bound
+        minus :data:`GAP_MARGIN` is within ``tol`` (it may touch), or when its bound's step
+        ``(bound - GAP_MARGIN - tol / 2) / speed`` is below the smallest step of the links
+        queried so far (ascending by bound). The others get ``bound - GAP_MARGIN``: they do not
+        touch, and their step is no smaller than the queried minimum, so the conservative step
+        (their minimum) and the touching links are those of :meth:`object_gaps`, bit for bit.
+        Measured gaps are stored in ``bound``.
+        """
+        gcp, body, cid = self.pb.getClosestPoints, self.lh.body, self.lh.cid
+        tol, half, query = self.tol, 0.5 * self.tol, self.query
+        gaps: dict = {}
+
+        def measure(i):
+            rows = gcp(body, self.ob, query, linkIndexA=self.link_ids[i], physicsClientId=cid)
+            g = min((r[8] for r in rows), default=query)
+            gaps[i] = bound[i] = g
+            return (g - half) / max(self.speed(i), 1e-12)
+
+        step = np.inf
+        rest = []
+        for i in self.moving:
+            b = bound.get(i)
+            if b is None or b - GAP_MARGIN <= tol:
+                step = min(step, measure(i))
+            else:
+                rest.append((((b - GAP_MARGIN) - half) / max(self.speed(i), 1e-12), i))
+        rest.sort()
+        for b_step, i in rest:
+            if b_step >= step:
+                break
+            step = min(step, measure(i))
+        return [gaps[i] if i in gaps else bound[i] - GAP_MARGIN for i in self.moving]
 
     def self_gaps(self) -> list:
         """Gap (m) of each moving link to the hand links it may collide with."""
@@ -444,10 +494,13 @@ class _Closing:
         """
         ch, tol, half_tol = self.ch, self.tol, 0.5 * self.tol
         steps, breakaway, s_prev = 0, None, s
+        lazy = self.others is None and self.lazy
+        bound: dict = {}  # link -> lower bound of its gap now (lazy queries)
         for _ in range(max_steps):
             steps += 1
             self.place(s)
-            gaps, self_gaps = self.object_gaps(), []
+            gaps = self.lazy_object_gaps(bound) if lazy else self.object_gaps()
+            self_gaps = []
             if self.others is not None:
                 self_gaps = self.self_gaps()
                 if min(self_gaps) < -tol:  # went into another link: bisect back
@@ -477,6 +530,9 @@ class _Closing:
                 ds = min(ds, room / max(self.speed(i), 1e-12))
             s_prev = s
             s = min(1.0, s + max(ds, 1e-6))
+            if lazy:
+                for i in moving:
+                    bound[i] -= self.speed(i) * (s - s_prev)
         return "max_steps", steps, breakaway
 
 
@@ -600,7 +656,7 @@ def autograsp(
     stopped, breakaway, steps = {}, {}, 0
     for ch in chains:
         others = _self_pairs(pb, lh, ch, contact_tol, query_dist) if self_collision else None
-        closing = _Closing(pb, lh, ob, ch, q0, q, contact_tol, query_dist, others)
+        closing = _Closing(pb, lh, ob, ch, q0, q, contact_tol, query_dist, others, LAZY_GAPS)
         stopped[ch.name], n, broke = closing.close(ch.s_start(q0), max_steps)
         steps += n
         if broke is not None:
