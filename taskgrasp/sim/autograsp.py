@@ -248,9 +248,13 @@ def _shadow_chains(model) -> list:
         names = [n for n in names[::-1] if abs(E1[model.joint_index(n)]) > 1e-12]
         idx = np.array([model.joint_index(n) for n in names])
         lo, hi, e = model.lower[idx], model.upper[idx], E1[idx]
+        rows = list(zip(idx.tolist(), e.tolist(), lo.tolist(), hi.tolist(), strict=True))
 
-        def path(s, q0, _i=idx, _lo=lo, _hi=hi, _e=e, _a=amp):
-            return np.clip(q0[_i] + min(max(s, 0.0), 1.0) * _a * _e, _lo, _hi).tolist()
+        def path(s, q0, _rows=rows, _a=amp):
+            # np.clip(q0[idx] + s * amp * e, lo, hi) in Python floats (the same IEEE operations
+            # in the same order, so the same values; tested): ~5 joints, numpy costs more
+            t = min(max(s, 0.0), 1.0) * _a
+            return [min(max(float(q0[i]) + t * ei, lo_i), hi_i) for i, ei, lo_i, hi_i in _rows]
 
         links, lj, radius = _chain_geometry(model, names, link)
         chains.append(
@@ -377,6 +381,7 @@ class _Closing:
         self.free = [True] * len(self.joints)
         self.moving = list(range(len(self.ch.links)))
         self._speeds: dict = {}  # link -> speed bound at the current free joints
+        self._free_joints: list | None = None  # place()'s free joints (reset when one stops)
 
     def speed(self, i: int) -> float:
         """Bound of the speed of chain link ``i``'s points per unit ``s`` (m): the sum of
@@ -391,16 +396,20 @@ class _Closing:
     def place(self, s: float) -> None:
         """Move the chain's free joints to its path at ``s`` (one pybullet call for all)."""
         target = self.ch.path(s, self.q0)
-        pb_joints, values = [], []
-        for k, j in enumerate(self.joints):
-            if self.free[k]:
-                self.q[j] = target[k]
-                pb_joints.append(self.pb_joints[k])
-                values.append([float(target[k])])
-        if pb_joints:
-            self.pb.resetJointStatesMultiDof(
-                self.lh.body, pb_joints, values, physicsClientId=self.lh.cid
-            )
+        free = self._free_joints
+        if free is None:  # (chain position, q index, pybullet joint) of the free joints
+            free = [(k, j, self.pb_joints[k]) for k, j in enumerate(self.joints) if self.free[k]]
+            self._free_joints = free
+        if not free:
+            return
+        q = self.q
+        values = []
+        for k, j, _ in free:
+            q[j] = target[k]
+            values.append([float(target[k])])
+        self.pb.resetJointStatesMultiDof(
+            self.lh.body, [b for _, _, b in free], values, physicsClientId=self.lh.cid
+        )
 
     def object_gaps(self) -> list:
         """Gap (m) of each moving link to the object (``query`` when farther)."""
@@ -514,6 +523,7 @@ class _Closing:
                 for k in range(ch.link_joint[last] + 1):
                     self.free[k] = False
                 self._speeds.clear()
+                self._free_joints = None
                 hit_self = blocked[moving.index(last)] and gaps[moving.index(last)] > tol
                 self.moving = [i for i in moving if i > last and self.free[ch.link_joint[i]]]
                 if not self.moving:

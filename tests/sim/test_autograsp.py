@@ -108,6 +108,25 @@ def test_barrett_closing_path_is_the_clutch(hands):
             np.testing.assert_allclose(ch.path(s, q), q[list(ch.joints)], atol=1e-12)
 
 
+def test_shadow_closing_path_is_eigengrasp_1_clipped_bit_for_bit(hands):
+    """The Python-float closing path equals numpy's clip(q0 + s amp E1, lower, upper) on the
+    chain's joints, bit for bit (the code before issue #18)."""
+    hand = hands["shadow"]
+    E1 = np.asarray(hand.eigengrasps)[0]
+    span = hand.upper - hand.lower
+    nz = np.abs(E1) > 1e-12
+    amp = float(np.max(span[nz] / np.abs(E1[nz])))
+    rng = np.random.default_rng(4)
+    for _ in range(40):
+        q0 = rng.uniform(hand.lower, hand.upper)
+        for s in (*rng.uniform(-0.1, 1.1, 10), 0.0, 1.0):
+            for ch in hand_chains(hand):
+                i = list(ch.joints)
+                ref = np.clip(q0[i] + min(max(s, 0.0), 1.0) * amp * E1[i], hand.lower[i],
+                              hand.upper[i])  # fmt: skip
+                np.testing.assert_array_equal(ch.path(float(s), q0), ref)
+
+
 def test_wrist_inside_object_is_labelled_initial_collision(hands, objects):
     for name, hand in hands.items():
         q0 = open_posture(hand)
