@@ -433,30 +433,33 @@ class _Closing:
         (their minimum) and the touching links are those of :meth:`object_gaps`, bit for bit.
         Measured gaps are stored in ``bound``.
         """
-        gcp, body, cid = self.pb.getClosestPoints, self.lh.body, self.lh.cid
-        tol, half, query = self.tol, 0.5 * self.tol, self.query
-        gaps: dict = {}
-
-        def measure(i):
-            rows = gcp(body, self.ob, query, linkIndexA=self.link_ids[i], physicsClientId=cid)
-            g = min((r[8] for r in rows), default=query)
-            gaps[i] = bound[i] = g
-            return (g - half) / max(self.speed(i), 1e-12)
-
+        gcp, body, ob, cid = self.pb.getClosestPoints, self.lh.body, self.ob, self.lh.cid
+        ids, tol, half, query = self.link_ids, self.tol, 0.5 * self.tol, self.query
+        out: list = []
         step = np.inf
-        rest = []
-        for i in self.moving:
+        pending = []
+        for n, i in enumerate(self.moving):
             b = bound.get(i)
             if b is None or b - GAP_MARGIN <= tol:
-                step = min(step, measure(i))
+                rows = gcp(body, ob, query, linkIndexA=ids[i], physicsClientId=cid)
+                g = min((r[8] for r in rows), default=query)
+                bound[i] = g
+                out.append(g)
+                step = min(step, (g - half) / max(self.speed(i), 1e-12))
             else:
-                rest.append((((b - GAP_MARGIN) - half) / max(self.speed(i), 1e-12), i))
-        rest.sort()
-        for b_step, i in rest:
+                out.append(b - GAP_MARGIN)
+                pending.append((((b - GAP_MARGIN) - half) / max(self.speed(i), 1e-12), n, i))
+        if len(pending) > 1:
+            pending.sort()
+        for b_step, n, i in pending:
             if b_step >= step:
                 break
-            step = min(step, measure(i))
-        return [gaps[i] if i in gaps else bound[i] - GAP_MARGIN for i in self.moving]
+            rows = gcp(body, ob, query, linkIndexA=ids[i], physicsClientId=cid)
+            g = min((r[8] for r in rows), default=query)
+            bound[i] = g
+            out[n] = g
+            step = min(step, (g - half) / max(self.speed(i), 1e-12))
+        return out
 
     def self_gaps(self) -> list:
         """Gap (m) of each moving link to the hand links it may collide with."""
@@ -508,6 +511,7 @@ class _Closing:
         for _ in range(max_steps):
             steps += 1
             self.place(s)
+            lazy = lazy and len(self.moving) > 1  # one link is always queried: no saving
             gaps = self.lazy_object_gaps(bound) if lazy else self.object_gaps()
             self_gaps = []
             if self.others is not None:
