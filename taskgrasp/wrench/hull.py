@@ -13,7 +13,14 @@ merging, qhull *reports* precision problems instead of repairing them; on any su
 if that also fails is the grasp declared degenerate. On 1,000 random, symmetric, duplicated and
 nearly-degenerate grasps the ``"Q0"`` hulls that succeeded matched the default hulls' epsilon
 and volume to 1e-9 relative (most to the last bit); ``FAST_QHULL_OPTIONS = None`` restores the
-default everywhere.
+default everywhere. Measured again on simulated candidates (issue #18; 60 hulls each of the
+Barrett on the sphere and box, the Shadow on the sphere and the soft-padded jaw on the box, a
+shared 2-core machine): ``"Qx"`` and ``"Q12"`` take 1.7-2.8x the time of ``"Q0"``, ``"QJ"``
+1.2-1.6x and is not exact (joggled input: epsilon off by 3e-10-6e-9 relative), ``"Pp"`` only
+silences precision warnings (the same hull in the same time). The points are all hull
+vertices (an L1 GWS of pyramid edges has no interior point to drop), and no contact set
+repeated among ~900 candidates (none even rounded to 1e-3), so neither a point reduction nor a
+hull cache keyed on the contacts would save anything there.
 """
 
 from __future__ import annotations
