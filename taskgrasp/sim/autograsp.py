@@ -25,7 +25,10 @@ Each hand is split into *chains* (fingers), each closed along a path ``q_chain(s
 
 Each step is *conservative advancement*: every moving point of a link moves at most
 ``sum_k |dq_k/ds| R_k`` per unit ``s`` (``R_k`` bounds the distance of the link's shapes from
-joint ``k``'s axis), so advancing by ``gap / speed`` cannot pass through the object. A link is
+joint ``k``'s axis), so advancing by ``gap / speed`` cannot pass through the object. The same
+bound makes most gap queries unnecessary: a link whose last gap, less its motion since, cannot
+touch and cannot set the step is not queried (:data:`LAZY_GAPS`; the steps and contacts are
+those of querying every link, bit for bit against the frozen reference). A link is
 in contact when its gap is below ``contact_tol``. Collisions between the hand's own links are
 checked only with ``self_collision=True``.
 
@@ -68,6 +71,14 @@ FAILURES = ("initial_collision", "no_contact")
 CONTACT_TOL = 5e-4
 #: Largest gap measured (m); farther links advance by this much per step.
 QUERY_DIST = 0.05
+#: Slack (m) on the gap bounds of :meth:`_Closing.lazy_object_gaps`: a link's gap is
+#: re-measured unless its bound clears the decision by this much (far above pybullet's
+#: distance error, far below a step).
+GAP_MARGIN = 1e-4
+#: Leave out the gap queries that cannot change a step (:meth:`_Closing.lazy_object_gaps`;
+#: without self-collision checks). False: every moving link queried every step (the path
+#: before issue #18; the same results, tested).
+LAZY_GAPS = True
 #: With self-collision checks, a link may always move this far per step (m; thinner than any
 #: link, so it cannot pass through one); an overlap is then undone by bisection.
 SELF_STEP = 0.004
@@ -237,9 +248,13 @@ def _shadow_chains(model) -> list:
         names = [n for n in names[::-1] if abs(E1[model.joint_index(n)]) > 1e-12]
         idx = np.array([model.joint_index(n) for n in names])
         lo, hi, e = model.lower[idx], model.upper[idx], E1[idx]
+        rows = list(zip(idx.tolist(), e.tolist(), lo.tolist(), hi.tolist(), strict=True))
 
-        def path(s, q0, _i=idx, _lo=lo, _hi=hi, _e=e, _a=amp):
-            return np.clip(q0[_i] + min(max(s, 0.0), 1.0) * _a * _e, _lo, _hi).tolist()
+        def path(s, q0, _rows=rows, _a=amp):
+            # np.clip(q0[idx] + s * amp * e, lo, hi) in Python floats (the same IEEE operations
+            # in the same order, so the same values; tested): ~5 joints, numpy costs more
+            t = min(max(s, 0.0), 1.0) * _a
+            return [min(max(float(q0[i]) + t * ei, lo_i), hi_i) for i, ei, lo_i, hi_i in _rows]
 
         links, lj, radius = _chain_geometry(model, names, link)
         chains.append(
@@ -357,6 +372,7 @@ class _Closing:
     tol: float
     query: float
     others: list | None = None
+    lazy: bool = True
 
     def __post_init__(self):
         self.joints = list(self.ch.joints)
@@ -365,6 +381,7 @@ class _Closing:
         self.free = [True] * len(self.joints)
         self.moving = list(range(len(self.ch.links)))
         self._speeds: dict = {}  # link -> speed bound at the current free joints
+        self._free_joints: list | None = None  # place()'s free joints (reset when one stops)
 
     def speed(self, i: int) -> float:
         """Bound of the speed of chain link ``i``'s points per unit ``s`` (m): the sum of
@@ -379,16 +396,20 @@ class _Closing:
     def place(self, s: float) -> None:
         """Move the chain's free joints to its path at ``s`` (one pybullet call for all)."""
         target = self.ch.path(s, self.q0)
-        pb_joints, values = [], []
-        for k, j in enumerate(self.joints):
-            if self.free[k]:
-                self.q[j] = target[k]
-                pb_joints.append(self.pb_joints[k])
-                values.append([float(target[k])])
-        if pb_joints:
-            self.pb.resetJointStatesMultiDof(
-                self.lh.body, pb_joints, values, physicsClientId=self.lh.cid
-            )
+        free = self._free_joints
+        if free is None:  # (chain position, q index, pybullet joint) of the free joints
+            free = [(k, j, self.pb_joints[k]) for k, j in enumerate(self.joints) if self.free[k]]
+            self._free_joints = free
+        if not free:
+            return
+        q = self.q
+        values = []
+        for k, j, _ in free:
+            q[j] = target[k]
+            values.append([float(target[k])])
+        self.pb.resetJointStatesMultiDof(
+            self.lh.body, [b for _, _, b in free], values, physicsClientId=self.lh.cid
+        )
 
     def object_gaps(self) -> list:
         """Gap (m) of each moving link to the object (``query`` when farther)."""
@@ -397,6 +418,47 @@ class _Closing:
         for i in self.moving:
             rows = gcp(body, self.ob, self.query, linkIndexA=self.link_ids[i], physicsClientId=cid)
             out.append(min((r[8] for r in rows), default=self.query))
+        return out
+
+    def lazy_object_gaps(self, bound: dict) -> list:
+        """:meth:`object_gaps` with the queries that cannot change the step left out.
+
+        ``bound`` maps chain links to a lower bound of the gap :meth:`object_gaps` would
+        report now (the last measured gap minus the link's speed bound times the ``s`` moved
+        since, kept by :meth:`close`). A link is queried when it has no bound, when its bound
+        minus :data:`GAP_MARGIN` is within ``tol`` (it may touch), or when its bound's step
+        ``(bound - GAP_MARGIN - tol / 2) / speed`` is below the smallest step of the links
+        queried so far (ascending by bound). The others get ``bound - GAP_MARGIN``: they do not
+        touch, and their step is no smaller than the queried minimum, so the conservative step
+        (their minimum) and the touching links are those of :meth:`object_gaps`, bit for bit.
+        Measured gaps are stored in ``bound``.
+        """
+        gcp, body, ob, cid = self.pb.getClosestPoints, self.lh.body, self.ob, self.lh.cid
+        ids, tol, half, query = self.link_ids, self.tol, 0.5 * self.tol, self.query
+        out: list = []
+        step = np.inf
+        pending = []
+        for n, i in enumerate(self.moving):
+            b = bound.get(i)
+            if b is None or b - GAP_MARGIN <= tol:
+                rows = gcp(body, ob, query, linkIndexA=ids[i], physicsClientId=cid)
+                g = min((r[8] for r in rows), default=query)
+                bound[i] = g
+                out.append(g)
+                step = min(step, (g - half) / max(self.speed(i), 1e-12))
+            else:
+                out.append(b - GAP_MARGIN)
+                pending.append((((b - GAP_MARGIN) - half) / max(self.speed(i), 1e-12), n, i))
+        if len(pending) > 1:
+            pending.sort()
+        for b_step, n, i in pending:
+            if b_step >= step:
+                break
+            rows = gcp(body, ob, query, linkIndexA=ids[i], physicsClientId=cid)
+            g = min((r[8] for r in rows), default=query)
+            bound[i] = g
+            out[n] = g
+            step = min(step, (g - half) / max(self.speed(i), 1e-12))
         return out
 
     def self_gaps(self) -> list:
@@ -444,10 +506,14 @@ class _Closing:
         """
         ch, tol, half_tol = self.ch, self.tol, 0.5 * self.tol
         steps, breakaway, s_prev = 0, None, s
+        lazy = self.others is None and self.lazy
+        bound: dict = {}  # link -> lower bound of its gap now (lazy queries)
         for _ in range(max_steps):
             steps += 1
             self.place(s)
-            gaps, self_gaps = self.object_gaps(), []
+            lazy = lazy and len(self.moving) > 1  # one link is always queried: no saving
+            gaps = self.lazy_object_gaps(bound) if lazy else self.object_gaps()
+            self_gaps = []
             if self.others is not None:
                 self_gaps = self.self_gaps()
                 if min(self_gaps) < -tol:  # went into another link: bisect back
@@ -461,6 +527,7 @@ class _Closing:
                 for k in range(ch.link_joint[last] + 1):
                     self.free[k] = False
                 self._speeds.clear()
+                self._free_joints = None
                 hit_self = blocked[moving.index(last)] and gaps[moving.index(last)] > tol
                 self.moving = [i for i in moving if i > last and self.free[ch.link_joint[i]]]
                 if not self.moving:
@@ -477,6 +544,9 @@ class _Closing:
                 ds = min(ds, room / max(self.speed(i), 1e-12))
             s_prev = s
             s = min(1.0, s + max(ds, 1e-6))
+            if lazy:
+                for i in moving:
+                    bound[i] -= self.speed(i) * (s - s_prev)
         return "max_steps", steps, breakaway
 
 
@@ -600,7 +670,7 @@ def autograsp(
     stopped, breakaway, steps = {}, {}, 0
     for ch in chains:
         others = _self_pairs(pb, lh, ch, contact_tol, query_dist) if self_collision else None
-        closing = _Closing(pb, lh, ob, ch, q0, q, contact_tol, query_dist, others)
+        closing = _Closing(pb, lh, ob, ch, q0, q, contact_tol, query_dist, others, LAZY_GAPS)
         stopped[ch.name], n, broke = closing.close(ch.s_start(q0), max_steps)
         steps += n
         if broke is not None:
