@@ -65,7 +65,13 @@ def test_contact_order_and_frame_translation_do_not_matter(seed, n_contacts):
     gp = _gws(p[perm] + shift, n[perm], t[perm], com=shift)
     np.testing.assert_allclose(gp.epsilon, g.epsilon, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(gp.volume, g.volume, rtol=1e-9)
-    np.testing.assert_allclose(gp.gauge_interval(w), g.gauge_interval(w), rtol=1e-9, atol=1e-12)
+    # a gauge ~1/b of a facet offset b near 0 carries b's rounding, relative ~1e-16 x gauge:
+    # the tolerance grows with it (seed 291 has gauges ~2e8 that differ by 2e-9 relative)
+    a, b = np.asarray(gp.gauge_interval(w)), np.asarray(g.gauge_interval(w))
+    rtol = 1e-9 + 1e-14 * np.abs(b)
+    assert np.array_equal(np.isfinite(a), np.isfinite(b))
+    fin = np.isfinite(b)
+    assert np.all(np.abs(a - b)[fin] <= (rtol * np.abs(b))[fin] + 1e-12), np.abs(a - b)[fin].max()
 
 
 @SETTINGS
