@@ -77,7 +77,13 @@ def edit_info(root: Path, rel: str, change) -> None:
     path.write_text(json.dumps(body))
 
 
-class _ReadOnly:
+class ReadOnlyFilesystem:
+    """A pyarrow filesystem that refuses every write (EROFS), as a read-only mount does.
+
+    Reads go to the wrapped filesystem ``fs``. tests/test_cli_store.py and
+    tests/data/test_store_faults.py use it too.
+    """
+
     def __init__(self, fs):
         self._fs = fs
 
@@ -89,9 +95,11 @@ class _ReadOnly:
 
 
 class ReadOnlyStore(DatasetStore):
+    """A dataset store on a :class:`ReadOnlyFilesystem`."""
+
     def __init__(self, root):
         super().__init__(root)
-        self.fs = _ReadOnly(self.fs)
+        self.fs = ReadOnlyFilesystem(self.fs)
 
 
 @contextlib.contextmanager

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from scripts.reliability_probe_store import ReadOnlyStore
 from taskgrasp import cli
 from taskgrasp.data import recipes
 from taskgrasp.data.manifest import Provenance
@@ -121,25 +122,6 @@ def test_root_that_is_a_file_is_one_line(tmp_path, capsys):
         assert run(root, *argv) == cli.EXIT_USAGE
         line = one_line_error(capsys)
         assert f"{root} is a file, not a folder" in line and "--root" in line
-
-
-class ReadOnlyStore(DatasetStore):
-    """A store whose filesystem refuses every write, as a read-only mount does."""
-
-    def __init__(self, root):
-        super().__init__(root)
-        self.fs = _ReadOnly(self.fs)
-
-
-class _ReadOnly:
-    def __init__(self, fs):
-        self._fs = fs
-
-    def __getattr__(self, attr):
-        return getattr(self._fs, attr)
-
-    def open_output_stream(self, path, *args, **kwargs):
-        raise OSError(errno.EROFS, "Read-only file system")
 
 
 def test_read_only_store_fails_before_generating(store, capsys, monkeypatch):

@@ -164,8 +164,8 @@ def test_killed_process_mid_write_leaves_no_partial_version(tmp_path):
     script = textwrap.dedent(
         f"""
         import os, sys
-        sys.path.insert(0, {str(Path(__file__).parent.parent)!r})
-        from conftest import make_glove_table
+        sys.path.insert(0, {str(Path(__file__).resolve().parents[2])!r})
+        from tests._helpers import make_glove_table
         import taskgrasp.data.store as s
         from taskgrasp.data.manifest import Provenance
         real = s.pq.write_table

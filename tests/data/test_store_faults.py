@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 import taskgrasp.data.store as store_module
+from scripts.reliability_probe_store import ReadOnlyFilesystem
 from taskgrasp.data import recipes
 from taskgrasp.data.errors import (
     DatasetExistsError,
@@ -170,18 +171,8 @@ def test_read_only_store_fails_before_generating(store, glove_table, monkeypatch
         generated.append(1)
         return glove_table
 
-    class ReadOnly:  # the local filesystem, refusing every write as a read-only mount does
-        def __init__(self, fs):
-            self.fs = fs
-
-        def __getattr__(self, name):
-            return getattr(self.fs, name)
-
-        def open_output_stream(self, path, *args, **kwargs):
-            raise OSError(errno.EROFS, "Read-only file system")
-
     real = store.fs
-    monkeypatch.setattr(store, "fs", ReadOnly(real))
+    monkeypatch.setattr(store, "fs", ReadOnlyFilesystem(real))  # as a read-only mount
     with pytest.raises(
         DatasetStoreError, match=r"cannot write to .*glove_trajectories: Read-only"
     ) as err:
@@ -348,8 +339,8 @@ def test_sigterm_during_a_write_removes_the_staging_folder(tmp_path):
     script = textwrap.dedent(
         f"""
         import sys, time
-        sys.path.insert(0, {str(Path(__file__).parent.parent)!r})
-        from conftest import make_glove_table
+        sys.path.insert(0, {str(Path(__file__).resolve().parents[2])!r})
+        from tests._helpers import make_glove_table
         import taskgrasp.data.store as s
         from taskgrasp.data.manifest import Provenance
         real = s.DatasetStore._write_bytes
