@@ -2,15 +2,19 @@
 
 A folder of header-less, recorded-like files (SYNTHETIC: written by the project's fixture
 generator, 23 channels, 2 IMUs, 2 sessions, a session-pinned, a stuck and a two-level channel,
-gaps, mixed delimiters) goes through exactly the documented commands, as subprocesses:
+gaps, mixed delimiters) goes through exactly the documented commands:
 ``taskgrasp datasets import-glove`` then ``taskgrasp run recognition_cv`` with the session
-protocols and model selection, then the report.
+protocols and model selection, then the report. The import and the first run call the
+command's ``main(argv)`` in this process (the run still starts the experiment as its own
+process); the second run is the installed ``taskgrasp`` executable in a subprocess, so the
+path is covered end to end from the shell without paying every command's start-up.
 """
 
 from __future__ import annotations
 
 import io
 import os
+import shutil
 import subprocess
 import sys
 
@@ -19,7 +23,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from taskgrasp import paths
+from taskgrasp import cli, paths
 from taskgrasp.recognition.recorded_fixture import (
     PINNED,
     STUCK,
@@ -47,27 +51,37 @@ def _table(run_id: str, name: str) -> pd.DataFrame:
     return pd.read_csv(io.StringIO(text))
 
 
-def test_a_folder_of_recordings_to_table2_through_the_documented_commands(tmp_path):
+@pytest.fixture
+def stores(tmp_path, empty_mlflow_store, monkeypatch):
+    """The environment of the commands: a dataset store and a (copied, empty) MLflow store under
+    ``tmp_path``; the tracking URI is restored afterwards, so no later test sees this store."""
+    shutil.copyfile(empty_mlflow_store, tmp_path / "mlflow.db")
+    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
+    before = os.environ.get("MLFLOW_TRACKING_URI")
+    monkeypatch.setenv("TASKGRASP_DATASETS", str(tmp_path / "datasets"))
+    monkeypatch.setenv("MLFLOW_TRACKING_URI", uri)  # for the in-process commands' children
+    mlflow.set_tracking_uri(uri)
+    yield uri
+    mlflow.set_tracking_uri(before)
+
+
+def test_a_folder_of_recordings_to_table2_through_the_documented_commands(tmp_path, stores, capsys):
     fixture = write_recorded_like(
         tmp_path / "recordings", np.random.default_rng(3), FixtureConfig(n_per_class_session=4)
     )
-    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
-    env = dict(os.environ, TASKGRASP_DATASETS=str(tmp_path / "datasets"), MLFLOW_TRACKING_URI=uri)
-    imported = _taskgrasp(env, *fixture.import_argv("my_glove"))
-    assert "imported 48 files (0 skipped) as my_glove@1.0.0 (kind glove_recordings" in (
-        imported.stdout
-    )
-    lines = [x for x in imported.stdout.splitlines() if x.startswith("screening: ")]
+    assert cli.main(fixture.import_argv("my_glove")) == 0
+    imported = capsys.readouterr().out
+    assert "imported 48 files (0 skipped) as my_glove@1.0.0 (kind glove_recordings" in imported
+    lines = [x for x in imported.splitlines() if x.startswith("screening: ")]
     flagged = {x.split(": ")[1]: x.split(": ")[2] for x in lines}
     assert flagged == {PINNED: "session_confounded", STUCK: "stuck", SWITCH: "two_level"}
 
     common = ("run", "recognition_cv", "dataset.name=my_glove", "dataset.version=1.0.0",
               PROTOCOLS, METHODS, "recognition.n_jobs=1")  # fmt: skip
-    _taskgrasp(env, *common, f"hydra.run.dir={tmp_path}/outputs/plain")
-    _taskgrasp(env, *common, "recognition.exclude_channels=flagged", "selection.enabled=true",
-               "selection.outer=[session_transfer]",
+    assert cli.main([*common, f"hydra.run.dir={tmp_path}/outputs/plain"]) == 0
+    _taskgrasp(dict(os.environ), *common, "recognition.exclude_channels=flagged",
+               "selection.enabled=true", "selection.outer=[session_transfer]",
                f"hydra.run.dir={tmp_path}/outputs/run")  # fmt: skip
-    mlflow.set_tracking_uri(uri)
     plain, run = mlflow.search_runs(experiment_names=["recognition_cv"], output_format="list",
                                     order_by=["attributes.start_time ASC"])  # fmt: skip
     rid = run.info.run_id
@@ -99,6 +113,6 @@ def test_a_folder_of_recordings_to_table2_through_the_documented_commands(tmp_pa
 
     from reports.build import build_report
 
-    markdown = build_report(tmp_path / "report", uri)[0].read_text()
+    markdown = build_report(tmp_path / "report", stores)[0].read_text()
     assert "Table 2, newest finished run of (dataset my_glove@1.0.0" in markdown
     assert "20: thumb_mp" in markdown and "SYNTHETIC" in markdown
