@@ -6,6 +6,8 @@ temporary SQLite MLflow store, so the project's own stores are never touched.
 
 from __future__ import annotations
 
+import shutil
+
 import mlflow
 import pytest
 
@@ -17,8 +19,9 @@ NAME = "glove_trajectories"
 
 @pytest.fixture
 def experiment(fresh_experiment):
-    """Here the first experiment of each test creates the MLflow store, as on a new machine
-    (elsewhere tests start from a copied empty store)."""
+    """Here the first experiment of a test creates the MLflow store, as on a new machine (a
+    sweep's launcher, a single run; elsewhere tests start from a copied empty store). The tests
+    of failures, which are not about the first setup, copy the empty store first."""
     return fresh_experiment
 
 
@@ -84,7 +87,8 @@ def test_single_runs_and_report(experiment, digest, tmp_path):
     assert page.count("data:image/png;base64,") == 1 and "<table" in page
 
 
-def test_missing_dataset_is_one_clear_line(experiment, digest):
+def test_missing_dataset_is_one_clear_line(experiment, digest, empty_mlflow_store):
+    shutil.copyfile(empty_mlflow_store, experiment.root / "mlflow.db")
     proc = experiment("glove_summary", "dataset.version=7.0.0", check=False)
     assert proc.returncode == 1
     last = proc.stderr.strip().splitlines()[-1]
@@ -95,7 +99,8 @@ def test_missing_dataset_is_one_clear_line(experiment, digest):
     assert [r.info.status for r in failed] == ["FAILED"]
 
 
-def test_failed_sweep_job_marks_the_parent_failed(experiment, digest):
+def test_failed_sweep_job_marks_the_parent_failed(experiment, digest, empty_mlflow_store):
+    shutil.copyfile(empty_mlflow_store, experiment.root / "mlflow.db")
     proc = experiment(
         "glove_summary",
         "--multirun",

@@ -3,11 +3,16 @@
 Each test runs a fault of scripts/reliability_probe_tracking.py (the real glove_summary
 experiment on a tiny synthetic table, with its stores under ``tmp_path``) and checks that no
 run is left RUNNING, no data is lost and every error is one line.
+
+The faults about runs (SIGTERM, kill -9 of a sweep's launcher or worker) start from a copy of
+an empty migrated store (``migrated``); the faults about the first setup (two first runs at
+once, a full disk) and the broken store make theirs as a new machine does, migrating for real.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import shutil
 from pathlib import Path
 
 import pytest
@@ -19,16 +24,23 @@ probe = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(probe)
 
 
-def test_sigterm_to_taskgrasp_run_leaves_no_orphan_and_a_killed_run(tmp_path):
-    result = probe.fault_sigterm_cli(tmp_path)
+@pytest.fixture
+def migrated(tmp_path, empty_mlflow_store):
+    """``tmp_path``, holding a copy of an empty migrated MLflow store where the probe looks."""
+    shutil.copyfile(empty_mlflow_store, tmp_path / "mlflow.db")
+    return tmp_path
+
+
+def test_sigterm_to_taskgrasp_run_leaves_no_orphan_and_a_killed_run(migrated):
+    result = probe.fault_sigterm_cli(migrated)
     assert result["code"] == 143
     assert not result["orphan"]
     assert result["status"] == "KILLED"
     assert result["running"] == 0 and result["lost"] == "none"
 
 
-def test_kill_9_of_the_launcher_leaves_no_running_run_after_the_next_run(tmp_path):
-    result = probe.fault_kill_launcher(tmp_path)
+def test_kill_9_of_the_launcher_leaves_no_running_run_after_the_next_run(migrated):
+    result = probe.fault_kill_launcher(migrated)
     assert result["workers_gone"]  # the loky workers die with their launcher
     assert result["follow"].returncode == 0
     assert result["statuses"]["parent"] == ["KILLED"]
@@ -37,8 +49,8 @@ def test_kill_9_of_the_launcher_leaves_no_running_run_after_the_next_run(tmp_pat
     assert result["running"] == 0 and result["lost"] == "none"
 
 
-def test_kill_9_of_one_worker_leaves_no_running_run(tmp_path):
-    result = probe.fault_kill_worker(tmp_path)
+def test_kill_9_of_one_worker_leaves_no_running_run(migrated):
+    result = probe.fault_kill_worker(migrated)
     assert result["workers_gone"]
     assert result["statuses"]["parent"] == ["FAILED"]
     assert "KILLED" in result["statuses"]["child"]
