@@ -12,6 +12,7 @@ import pyarrow as pa
 import pytest
 
 from tests._helpers import make_glove_table
+from tests._warm import WarmStarter
 
 
 @pytest.fixture
@@ -28,13 +29,16 @@ class ExperimentRunner:
 
     ``empty_store`` is a migrated MLflow database without runs, copied to ``<root>/mlflow.db``
     so that each experiment test does not migrate its own (seconds of CPU each); without it the
-    first experiment creates the store itself.
+    first experiment creates the store itself. With ``starter`` (a
+    :class:`tests._warm.WarmStarter`) each experiment is a process forked from a server that
+    has imported MLflow and Hydra once, instead of a cold ``python -m`` (seconds each).
     """
 
-    def __init__(self, root, empty_store=None):
+    def __init__(self, root, empty_store=None, starter=None):
         from taskgrasp.data.store import DatasetStore
 
         self.root = root
+        self.starter = starter
         self.store = DatasetStore(root / "datasets")
         self.uri = f"sqlite:///{root / 'mlflow.db'}"
         if empty_store is not None:  # a copy of a migrated, empty MLflow database
@@ -53,10 +57,14 @@ class ExperimentRunner:
             f"hydra.run.dir={self.root}/outputs/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
             f"hydra.sweep.dir={self.root}/multirun/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
         ]
-        proc = subprocess.run(
-            [sys.executable, "-m", f"experiments.{name}", *overrides, *folders],
-            cwd=paths.project_root(), env=self.env, capture_output=True, text=True, timeout=600,
-        )  # fmt: skip
+        if self.starter is not None and self.starter.accepts(self.env):
+            proc = self.starter.run(f"experiments.{name}", [*overrides, *folders], self.env, 600)
+        else:
+            proc = subprocess.run(
+                [sys.executable, "-m", f"experiments.{name}", *overrides, *folders],
+                cwd=paths.project_root(), env=self.env, capture_output=True, text=True,
+                timeout=600,
+            )  # fmt: skip
         if check:
             assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
         return proc
@@ -76,21 +84,31 @@ def empty_mlflow_store(tmp_path_factory):
     return database
 
 
+@pytest.fixture(scope="session")
+def warm_starter():
+    """The :class:`tests._warm.WarmStarter` of this test process (started on first use)."""
+    from taskgrasp import paths
+
+    starter = WarmStarter(paths.project_root())
+    yield starter
+    starter.close()
+
+
 @pytest.fixture
-def experiment(tmp_path, empty_mlflow_store):
+def experiment(tmp_path, empty_mlflow_store, warm_starter):
     """An :class:`ExperimentRunner` with its stores under ``tmp_path`` (MLflow's copied empty).
 
     The tracking URI it sets (in mlflow and ``$MLFLOW_TRACKING_URI``) is restored afterwards, so
     no later test sees this test's store.
     """
     before = os.environ.get("MLFLOW_TRACKING_URI")
-    yield ExperimentRunner(tmp_path, empty_mlflow_store)
+    yield ExperimentRunner(tmp_path, empty_mlflow_store, warm_starter)
     mlflow.set_tracking_uri(before)
 
 
 @pytest.fixture
-def fresh_experiment(tmp_path):
+def fresh_experiment(tmp_path, warm_starter):
     """An :class:`ExperimentRunner` whose first experiment creates the MLflow store itself."""
     before = os.environ.get("MLFLOW_TRACKING_URI")
-    yield ExperimentRunner(tmp_path)
+    yield ExperimentRunner(tmp_path, starter=warm_starter)
     mlflow.set_tracking_uri(before)
