@@ -100,8 +100,13 @@ class WarmStarter:
         self.last_cpu: float | None = None
 
     def accepts(self, env: dict[str, str]) -> bool:
-        """Whether a child of the server is the process ``env`` asks for (same path setup)."""
-        return env.get("PYTHONPATH") == os.environ.get("PYTHONPATH")
+        """Whether a child of the server is the process ``env`` asks for (same path setup).
+
+        Only on Linux: elsewhere (macOS) forking a process that has loaded system frameworks is
+        unsafe, and the runner starts cold processes.
+        """
+        same_path = env.get("PYTHONPATH") == os.environ.get("PYTHONPATH")
+        return sys.platform == "linux" and same_path
 
     def _start(self) -> subprocess.Popen:
         if self._server is None or self._server.poll() is not None:
