@@ -70,8 +70,8 @@ def test_contact_order_and_frame_translation_do_not_matter(seed, n_contacts):
     a, b = np.asarray(gp.gauge_interval(w)), np.asarray(g.gauge_interval(w))
     rtol = 1e-9 + 1e-14 * np.abs(b)
     assert np.array_equal(np.isfinite(a), np.isfinite(b))
-    fin = np.isfinite(b)
-    assert np.all(np.abs(a - b)[fin] <= (rtol * np.abs(b))[fin] + 1e-12), np.abs(a - b)[fin].max()
+    a, b, rtol = a[np.isfinite(b)], b[np.isfinite(b)], rtol[np.isfinite(b)]
+    assert np.all(np.abs(a - b) <= rtol * np.abs(b) + 1e-12), np.abs(a - b).max()
 
 
 @SETTINGS
