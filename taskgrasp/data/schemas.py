@@ -260,6 +260,68 @@ GRASPS = pa.schema(
 
 SCHEMAS["grasps"] = GRASPS
 
+#: ``survey_items`` 1.0.x: one row per grasp shown in a preference survey (dissertation 6.4.2,
+#: Figs. 46-47). ``grasp_id`` is a random hex id (never derived from the planner or the source
+#: row); ``page`` is ``<hand>:<object>`` (one survey page per object x hand); ``still_png`` is
+#: the grasp rendered with every grasp's colours, camera and lighting; ``view_json`` the same
+#: scene as triangle meshes in the object frame (metres) for the page's interactive viewer:
+#: ``{"parts": [{"rgb": [r, g, b], "v": [[x, y, z], ...], "f": [[i, j, k], ...]}, ...]}``.
+#: Nothing here names the planner: that is in the separate ``survey_key`` dataset.
+SURVEY_ITEMS = pa.schema(
+    [
+        pa.field("grasp_id", pa.string(), nullable=False),
+        pa.field("page", pa.string(), nullable=False),
+        pa.field("hand", pa.string(), nullable=False),
+        pa.field("object", pa.string(), nullable=False),
+        pa.field("still_png", pa.binary(), nullable=False),
+        pa.field("view_json", pa.string(), nullable=False),
+    ]
+)
+
+#: ``survey_key`` 1.0.x: the planner behind each ``grasp_id`` of a ``survey_items`` version
+#: (same name with ``_key``, same version): kept apart so that serving a survey never reads it.
+#: ``source`` is the grasps version and ``source_rank`` the grasp's rank in it.
+SURVEY_KEY = pa.schema(
+    [
+        pa.field("grasp_id", pa.string(), nullable=False),
+        pa.field("page", pa.string(), nullable=False),
+        pa.field("hand", pa.string(), nullable=False),
+        pa.field("object", pa.string(), nullable=False),
+        pa.field("planner", pa.string(), nullable=False),
+        pa.field("source", pa.string(), nullable=False),
+        pa.field("source_rank", pa.int32(), nullable=False),
+        pa.field("epsilon", pa.float64(), nullable=False),
+        pa.field("coverage", pa.float64(), nullable=False),
+    ]
+)
+
+#: ``survey_responses`` 1.0.x: one row per participant x page x grasp shown. ``position`` is
+#: the grasp's 0-based place on the page (left to right) out of ``n_positions``; ``selected``
+#: whether the participant chose it ("select all grasps you would want a robot to use");
+#: ``shown_at`` / ``submitted_at`` are UTC ISO 8601 times of the page; ``comment`` is the
+#: participant's optional free text for the page; ``planner`` is joined from the key at export.
+SURVEY_RESPONSES = pa.schema(
+    [
+        pa.field("survey", pa.string(), nullable=False),
+        pa.field("participant", pa.string(), nullable=False),
+        pa.field("page", pa.string(), nullable=False),
+        pa.field("hand", pa.string(), nullable=False),
+        pa.field("object", pa.string(), nullable=False),
+        pa.field("grasp_id", pa.string(), nullable=False),
+        pa.field("planner", pa.string(), nullable=False),
+        pa.field("position", pa.int32(), nullable=False),
+        pa.field("n_positions", pa.int32(), nullable=False),
+        pa.field("selected", pa.bool_(), nullable=False),
+        pa.field("shown_at", pa.string(), nullable=False),
+        pa.field("submitted_at", pa.string(), nullable=False),
+        pa.field("comment", pa.string(), nullable=True),
+    ]
+)
+
+SCHEMAS["survey_items"] = SURVEY_ITEMS
+SCHEMAS["survey_key"] = SURVEY_KEY
+SCHEMAS["survey_responses"] = SURVEY_RESPONSES
+
 #: Schemas of older ``(kind, major, minor)`` versions that this taskgrasp still reads (a
 #: version is immutable, so it keeps the schema it was written with).
 SCHEMA_HISTORY: dict[tuple[str, int, int], pa.Schema] = {("grasps", 1, 0): GRASPS_1_0}
