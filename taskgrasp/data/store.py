@@ -582,6 +582,26 @@ class DatasetStore:
                 name, version, table, expected, kind, provenance, card, rows_per_file
             )
 
+    def next_version(self, name: str, series: tuple[int, int]) -> Version:
+        """The first unused ``major.minor.N`` of ``name`` in ``series = (major, minor)``."""
+        patches = [v.patch for v in self.versions(name) if (v.major, v.minor) == tuple(series)]
+        return Version(*series, max(patches) + 1 if patches else 0)
+
+    def write_next(
+        self, name: str, series: tuple[int, int], table: pa.Table, *, attempts: int = 5, **kwargs
+    ) -> Manifest:
+        """:meth:`write` ``table`` as the next free version of ``name`` in ``series``.
+
+        Writers running at once (a sweep) may pick the same number: the loser takes the next
+        one, up to ``attempts`` times. ``kwargs`` are those of :meth:`write`.
+        """
+        for attempt in range(attempts):
+            try:
+                return self.write(name, self.next_version(name, series), table, **kwargs)
+            except DatasetExistsError:
+                if attempt == attempts - 1:
+                    raise
+
     def _write_version(self, name, version, table, expected, kind, provenance, card, rows_per_file):
         ref, final = f"{name}@{version}", self.version_path(name, version)
         renames_atomically = isinstance(self.fs, pafs.LocalFileSystem)

@@ -18,20 +18,16 @@ import numpy as np
 import pyarrow as pa
 
 from taskgrasp import paths
-from taskgrasp.data.errors import DatasetExistsError
 from taskgrasp.data.manifest import Provenance
-from taskgrasp.data.refs import Version
 from taskgrasp.data.schemas import GRASPS
 from taskgrasp.models.hands import HANDS
 
 from .thumb import PlanningInputError
 
-__all__ = ["GRASPS_VERSION", "grasps_table", "object_identity", "save_grasps"]
+__all__ = ["GRASPS_VERSION", "grasps_table", "object_identity", "publish_grasps", "save_grasps"]
 
 #: ``(major, minor)`` of the versions :func:`save_grasps` publishes.
 GRASPS_VERSION = (1, 1)
-#: Tries of :func:`save_grasps` when another process published the same patch meanwhile.
-_ATTEMPTS = 5
 #: Hand registry keys by model name.
 _HAND_KEYS = {"barrett_bh8_280": "barrett", "shadow_hand": "shadow", "parallel_jaw": "parallel_jaw"}
 
@@ -147,28 +143,25 @@ def save_grasps(
     """
     results = list(results) if isinstance(results, list | tuple) else [results]
     objects = None if obj is None else list(obj) if isinstance(obj, list | tuple) else [obj]
-    table = grasps_table(results, objects)
+    return publish_grasps(store, grasps_table(results, objects), [r.config for r in results],
+                          name=name, code_commit=code_commit)  # fmt: skip
+
+
+def publish_grasps(
+    store, table: pa.Table, plans: list[dict], *, name: str = "grasps", code_commit=None
+):  # fmt: skip
+    """Publish a :func:`grasps_table` (of plans made elsewhere, e.g. in worker processes) as
+    the next ``name@1.1.N``; ``plans`` are the plans' configs (``PlanResult.config``), kept in
+    the provenance. Returns the Manifest."""
     provenance = Provenance(
         generator="taskgrasp.planning.plan",
         source="simulated",
-        config={"plans": [r.config for r in results]},
-        seed=results[0].config.get("seed"),
+        config={"plans": plans},
+        seed=plans[0].get("seed") if plans else None,
         code_commit=code_commit or paths.code_commit(),
         licence="MIT",
     )
     card = paths.project_root() / "datasets" / "grasps" / "README.md"
     card_text = card.read_text(encoding="utf-8") if card.is_file() else None
-    for _ in range(_ATTEMPTS - 1):  # parallel plans (a sweep) may take the same patch
-        try:
-            return _write_next(store, name, table, provenance, card_text)
-        except DatasetExistsError:
-            continue
-    return _write_next(store, name, table, provenance, card_text)
-
-
-def _write_next(store, name, table, provenance, card_text):
-    """Publish ``table`` as the next free ``name@1.1.N``."""
-    versions = [v for v in store.versions(name) if (v.major, v.minor) == GRASPS_VERSION]
-    patch = max(v.patch for v in versions) + 1 if versions else 0
-    return store.write(name, Version(*GRASPS_VERSION, patch), table, kind="grasps",
-                       provenance=provenance, card=card_text)  # fmt: skip
+    return store.write_next(name, GRASPS_VERSION, table, kind="grasps", provenance=provenance,
+                            card=card_text)  # fmt: skip
