@@ -24,7 +24,9 @@ want a robot to use; we have no survey):
 - ``human_like``: ``type_match`` and ``thumb_place_mm <= comparison.label_radius_mm``; its share
   over the objects stands beside the survey's preference rates (a proxy, not a survey).
 
-Figures: per hand, every object's two best grasps side by side (Fig. 45). Objects run in
+Each plan's best grasp is published as the next ``comparison_grasps@1.1.N``
+(``comparison.publish_grasps``; null = none): the input of ``taskgrasp survey build`` and of
+``survey_analysis``. Figures: per hand, every object's two best grasps side by side (Fig. 45). Objects run in
 ``comparison.workers`` processes (both planners of an object in one); timings then share the
 machine's cores.
 """
@@ -127,6 +129,7 @@ def _plan_one(spec: dict, planner: str, budget: int, store) -> dict:
     """One plan: its summary row and its best grasp."""
     from taskgrasp.models.hands import HANDS
     from taskgrasp.planning import plan
+    from taskgrasp.planning.dataset import grasps_table
     from taskgrasp.planning.inputs import load_labels
 
     thumb = planner in THUMB_PLANNERS
@@ -182,7 +185,8 @@ def _plan_one(spec: dict, planner: str, budget: int, store) -> dict:
         row["human_like"] = bool(
             row["type_match"] and row["thumb_place_mm"] <= spec["label_radius_mm"]
         )
-    return {"row": row, "best": best}
+    grasps = grasps_table([r]) if best is not None and spec["publish"] else None
+    return {"row": row, "best": best, "grasps": grasps, "plan": r.config}
 
 
 def _job(spec: dict) -> list[dict]:
@@ -230,6 +234,7 @@ def _specs(cfg, store_root: str) -> list[dict]:
                     budget=budget,
                     store=store_root,
                     label_radius_mm=float(c.label_radius_mm),
+                    publish=c.publish_grasps is not None,
                     labels_ref=f"{cfg.labels_dataset.name}@{cfg.labels_dataset.version}",
                     twc_ref=f"{cfg.twc_dataset.name}@{cfg.twc_dataset.version}",
                 )
@@ -255,6 +260,23 @@ def run_all(specs: list[dict], workers: int) -> list[dict]:
         for f in tqdm(futures, desc="objects", unit="object", disable=None):
             out[futures[f]] = f.result()
     return [r for pair in out for r in pair]
+
+
+def publish_best(store, results: list[dict], name: str) -> None:
+    """Publish every plan's best grasp as the next ``name@1.1.N`` (the input of ``taskgrasp
+    survey build``) and tag the run with it."""
+    import mlflow
+    import pyarrow as pa
+
+    from taskgrasp.planning.dataset import publish_grasps
+
+    found = [r for r in results if r["grasps"] is not None]
+    if not found:
+        return
+    table = pa.concat_tables([r["grasps"] for r in found])
+    manifest = publish_grasps(store, table, [r["plan"] for r in found], name=name)
+    mlflow.set_tag("taskgrasp.grasps", manifest.ref)
+    print(f"published the best grasps as {manifest.ref} (taskgrasp survey build {manifest.ref})")
 
 
 def render_figure(hand_name: str, results: list[dict], thumb_planner: str):
@@ -364,6 +386,8 @@ def main(cfg: DictConfig) -> None:
             if col in table:
                 table[col] = table[col].astype("boolean").fillna(False).astype(bool)
         run.log_table(table, "plans")
+        if c.publish_grasps is not None:
+            publish_best(store, results, str(c.publish_grasps))
         summary = summarise(table)
         run.log_table(summary, "summary")
         metrics = {"seconds_total": seconds, "plans": len(table)}

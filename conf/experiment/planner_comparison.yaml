@@ -32,6 +32,9 @@ comparison:
   workers: 2                        # plans run in parallel processes (1 = in this process)
   label_radius_mm: 10.0             # proxy "thumb in the labelled region": within this distance
   render: true
+  # each plan's best grasp published as the next version of this grasps dataset (the input of
+  # `taskgrasp survey build` and of survey_analysis); null = publish nothing
+  publish_grasps: comparison_grasps
   # Grasp type per object (Barrett types; the Shadow hand uses the same palm rule): power for
   # handles, bottles and objects held in the fist; precision for flat or small objects held
   # by the fingertips (bowl, onion, headphones as in the dissertation's real-robot Table 5);

@@ -90,3 +90,9 @@ def test_planner_comparison_puts_the_constrained_thumb_on_a_label(experiment):
     assert summary.loc["graspit_sa", "survey_pct_dissertation"] == 5.77
     figures = {a.path for a in mlflow.MlflowClient().list_artifacts(run.info.run_id, "figures")}
     assert figures == {"figures/best_grasps_barrett.png"}
+    # the best grasps are published for `taskgrasp survey build`, scores as in the plans table
+    ref = run.data.tags["taskgrasp.grasps"]
+    assert ref.startswith("comparison_grasps@1.1.")
+    grasps = experiment.store.load(ref).to_pandas()
+    assert list(grasps["planner"]) == ["thumb_refine", "graspit_sa"]
+    np.testing.assert_allclose(grasps["epsilon"], plans["epsilon"])
