@@ -34,6 +34,7 @@ from taskgrasp.recognition.glove_import import (
 )
 from taskgrasp.recognition.screening import screen_channels, screening_lines
 from taskgrasp.sim import vhacd as _vhacd  # noqa: F401  (registers decompose="vhacd")
+from taskgrasp.survey.cli import add_survey_parser
 from taskgrasp.tasks.ft_import import FtCsvOptions, write_ft_dataset
 
 #: Exit codes: 1 = a dataset failed verification or a run failed, 2 = a usage/input error.
@@ -761,6 +762,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_objects_parser(commands)
     add_plan_parser(commands)
     add_grasps_parser(commands)
+    add_survey_parser(commands)
 
     run = commands.add_parser("run", help="run experiments/<EXPERIMENT>.py with Hydra overrides")
     run.add_argument(SKIP_UNCHANGED, action="store_true", help=argparse.SUPPRESS)  # or after
