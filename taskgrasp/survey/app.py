@@ -116,15 +116,8 @@ def _read_items(items: pa.Table) -> tuple[dict[str, _Page], dict[str, bytes], di
     pages: dict[str, dict] = {}
     png: dict[str, bytes] = {}
     view: dict[str, str] = {}
-    for gid, page, hand, obj, still, scene in zip(
-        rows["grasp_id"],
-        rows["page"],
-        rows["hand"],
-        rows["object"],
-        rows["still_png"],
-        rows["view_json"],
-        strict=True,
-    ):
+    columns = (rows[name] for name in SURVEY_ITEMS.names)  # grasp_id, page, ..., view_json
+    for gid, page, hand, obj, still, scene in zip(*columns, strict=True):
         if not GRASP_ID.fullmatch(gid):
             raise ValueError(
                 f"survey items: grasp_id {gid!r} is not 1-128 characters of [A-Za-z0-9_-]"
