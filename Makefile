@@ -8,7 +8,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 MLFLOW_DB := $(CURDIR)/mlruns/mlflow.db
 
-.PHONY: venv test reproduce reproduce-quick report ui lint lock clean-outputs
+.PHONY: venv browser test reproduce reproduce-quick report ui lint lock clean-outputs
 
 $(STAMP): pyproject.toml requirements.lock
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "taskgrasp needs Python >= 3.11, found " + sys.version' 
@@ -26,15 +26,28 @@ venv: $(STAMP)
 # module's shared fixtures (simulations, plans) are mostly computed once, and moves tests to a
 # worker that runs out. Serially: make test PYTEST_ARGS='-p no:xdist'.
 PYTEST_ARGS ?= -n auto --maxprocesses=4 --dist worksteal
-test: $(STAMP)
+test: $(STAMP) browser
 	$(BIN)/lint-imports
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+	TASKGRASP_REQUIRE_BROWSER=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
+
+# The survey's browser test drives Debian's chromium with its chromedriver: installed from
+# Debian's packages when absent (as root, or with sudo); nothing is downloaded at test time.
+browser:
+	@if command -v chromium >/dev/null && command -v chromedriver >/dev/null; then :; \
+	elif command -v apt-get >/dev/null; then \
+		echo "installing Debian's chromium and chromium-driver for the survey's browser test"; \
+		SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+		$$SUDO apt-get install -y -q chromium chromium-driver >/dev/null 2>&1 || \
+		{ $$SUDO apt-get update -q >/dev/null && \
+		  $$SUDO apt-get install -y -q chromium chromium-driver >/dev/null; }; \
+	else echo "taskgrasp: error: the browser test needs chromium and chromedriver; install them" \
+		"(Debian: apt-get install chromium chromium-driver)" >&2; exit 2; fi
 
 # The experiments of the main job, in order (make reproduce and make reproduce-quick run them all).
 MAIN_JOB := glove_summary benchmark_datasets coverage_curves benchmark_wrench motion_effort \
 	benchmark_kinematics object_library grasp_renders benchmark_sim task_models \
 	twc_recorded_comparison force_motion_lfd recognition_cv benchmark_recognition \
-	benchmark_planner planner_comparison task_vs_epsilon cone_discretisation uncertainty \
+	benchmark_planner planner_comparison survey_analysis task_vs_epsilon cone_discretisation uncertainty \
 	task_execution lift_success benchmark_objects
 DEFAULT_DATASETS := glove_trajectories object_set thumb_placements twc tms
 # SKIP_UNCHANGED=1: an experiment whose newest finished run has the same fingerprint (config,

@@ -26,9 +26,9 @@ want a robot to use; we have no survey):
 
 Each plan's best grasp is published as the next ``comparison_grasps@1.1.N``
 (``comparison.publish_grasps``; null = none): the input of ``taskgrasp survey build`` and of
-``survey_analysis``. Figures: per hand, every object's two best grasps side by side (Fig. 45). Objects run in
-``comparison.workers`` processes (both planners of an object in one); timings then share the
-machine's cores.
+``survey_analysis``. Figures: per hand, every object's two best grasps side by side (Fig. 45).
+Objects run in ``comparison.workers`` processes (both planners of an object in one); timings
+then share the machine's cores.
 """
 
 from __future__ import annotations
