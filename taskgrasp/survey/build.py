@@ -208,7 +208,7 @@ def build_survey(
     store,
     sources: list[str],
     *,
-    name: str = "survey",
+    name: str | None = None,
     per_planner: int = 1,
     planners: list[str] | None = None,
     progress: bool = False,
@@ -221,8 +221,9 @@ def build_survey(
     sources : list of str
         ``grasps`` versions (``name`` or ``name@version``; newest when no version). Together
         they must hold at least two planners.
-    name : str
-        Survey name: publishes ``survey_<name>`` and ``survey_<name>_key`` (next ``1.0.N``).
+    name : str, optional
+        Survey name: publishes ``survey_<name>`` and ``survey_<name>_key`` (next ``1.0.N``);
+        default: the first source's dataset name.
     per_planner : int
         Grasps per planner on each page (the dissertation showed one).
     planners : list of str, optional
@@ -288,7 +289,7 @@ def build_survey(
             bar.update()
     bar.close()
     rng.shuffle(items)  # the table's order says nothing of the planner either
-    items_name = survey_name(name)
+    items_name = survey_name(name or store.resolve(sources[0]).name)
     config = {"sources": sorted({r["source"] for r in rows}), "per_planner": per_planner,
               "planners": found, "pages": sorted(pages), "skipped": skipped,
               "camera": {"elev": ELEV, "azim": AZIM}}  # fmt: skip

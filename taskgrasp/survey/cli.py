@@ -1,8 +1,9 @@
 """``taskgrasp survey build | serve | export``: run a grasp preference survey.
 
-    taskgrasp survey build comparison_grasps            # -> survey_survey@1.0.N (+ its _key)
-    taskgrasp survey serve survey_survey --db sqlite:///survey.db [--port 8000]
-    taskgrasp survey export survey_survey --db sqlite:///survey.db   # -> survey_responses@1.0.N
+    taskgrasp survey build comparison_grasps    # -> survey_comparison_grasps@1.0.N (+ _key)
+    taskgrasp survey serve survey_comparison_grasps --db sqlite:///survey.db [--port 8000]
+    taskgrasp survey export survey_comparison_grasps --db sqlite:///survey.db
+    # -> survey_responses@1.0.N
     taskgrasp run survey_analysis survey.responses=survey_responses@1.0.N
 
 ``serve`` binds 127.0.0.1 unless ``--host`` says otherwise (``--host 0.0.0.0`` for a lab
@@ -123,7 +124,9 @@ def add_survey_parser(commands) -> None:
         metavar="GRASPS[@VERSION]",
         help="grasps versions of at least two planners (newest when no version)",
     )
-    b.add_argument("--name", default="survey", help="publishes survey_<name> (default: survey)")
+    b.add_argument(
+        "--name", help="publishes survey_<name> (default: the first grasps dataset's name)"
+    )
     b.add_argument("--per-planner", type=int, default=1, help="grasps per planner and page")
     b.add_argument("--planners", help="comma-separated planners to compare (default: all)")
     b.set_defaults(func=cmd_build)

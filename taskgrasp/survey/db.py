@@ -197,7 +197,7 @@ def engine_for(database_url: str | Path, *, create: bool = True) -> Engine:
         if not create and not path.exists():
             raise ValueError(
                 f"survey database: no SQLite file {path}; pass the database the survey app "
-                "wrote (its --database URL or path)"
+                "wrote (the --db URL given to taskgrasp survey serve)"
             )
         path.parent.mkdir(parents=True, exist_ok=True)
     try:
