@@ -7,8 +7,8 @@ ordered, and the color of the object models and hand models were set the same", 
 selected every grasp they would want a robot to use. For each object x hand that every planner
 of the sources has a grasp for, the top ``per_planner`` grasps of each planner (lowest ``rank``)
 are rendered identically: the same colours, camera direction, lighting and view box for every
-grasp of a page (the box holds the object and all the page's hands), contacts as red
-dots, no titles or overlays. Each grasp gets a random id (:func:`secrets.token_hex`) and the
+grasp of a page (a cube centred on the object that holds all the page's hands), contacts as
+red dots, no titles or overlays. Each grasp gets a random id (:func:`secrets.token_hex`) and the
 rows are shuffled, so neither the id nor the table order tells the planner.
 
 Two versions are published with the same number: ``survey_<name>@1.0.N`` (kind
@@ -19,6 +19,7 @@ Two versions are published with the same number: ``survey_<name>@1.0.N`` (kind
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 import secrets
@@ -36,7 +37,15 @@ from taskgrasp.models.hands import HANDS
 from taskgrasp.models.objects.stored import resolve_object
 from taskgrasp.sim.render import display_mesh, hand_meshes, plot_grasp
 
-__all__ = ["SURVEY_VERSION", "SurveyBuild", "build_survey", "key_name", "survey_name"]
+__all__ = [
+    "SURVEY_VERSION",
+    "SurveyBuild",
+    "build_survey",
+    "key_name",
+    "load_key",
+    "select_grasps",
+    "survey_name",
+]
 
 #: (major, minor) of the survey datasets this code writes.
 SURVEY_VERSION = (1, 0)
@@ -70,6 +79,7 @@ def key_name(items_name: str) -> str:
     return f"{items_name}_key"
 
 
+@functools.cache
 def _hand_key(model_name: str) -> str:
     """``barrett`` for ``barrett_bh8_280`` (a grasps row records the hand model's name)."""
     for key, factory in HANDS.items():
@@ -204,6 +214,34 @@ def view_json(result, hand, obj) -> str:
     return json.dumps({"parts": parts}, separators=(",", ":"))
 
 
+def _source_rows(store, sources: list[str], planners: list[str] | None):
+    """The grasps rows of ``sources`` (each with its ``source`` ref) of the ``planners``
+    asked, and the planners found; refuses other kinds and fewer than two planners."""
+    rows = []
+    for spec in sources:
+        ref = store.resolve(spec)
+        manifest = store.manifest(ref)
+        if manifest.kind != "grasps":
+            raise ValueError(
+                f"{ref} is a {manifest.kind} dataset; survey build takes grasps versions "
+                "(taskgrasp grasps list)"
+            )
+        if "object_ref" not in manifest.schema.names:
+            raise ValueError(f"{ref} is grasps 1.0 (no object reference); plan it again")
+        for r in store.load(ref).to_pylist():
+            if planners is None or r["planner"] in planners:
+                rows.append({**r, "source": str(ref)})
+    found = sorted({r["planner"] for r in rows})
+    if len(found) < 2:
+        raise ValueError(
+            f"a survey compares planners, but {', '.join(sources)} hold grasps of "
+            f"{', '.join(found) or 'no planner'}"
+            + (f" (of those asked: {', '.join(planners)})" if planners else "")
+            + "; give grasps versions of at least two planners"
+        )
+    return rows, found
+
+
 def build_survey(
     store,
     sources: list[str],
@@ -239,28 +277,7 @@ def build_survey(
 
     if per_planner < 1:
         raise ValueError(f"per_planner must be >= 1, got {per_planner}")
-    rows = []
-    for spec in sources:
-        ref = store.resolve(spec)
-        manifest = store.manifest(ref)
-        if manifest.kind != "grasps":
-            raise ValueError(
-                f"{ref} is a {manifest.kind} dataset; survey build takes grasps versions "
-                "(taskgrasp grasps list)"
-            )
-        if "object_ref" not in manifest.schema.names:
-            raise ValueError(f"{ref} is grasps 1.0 (no object reference); plan it again")
-        for r in store.load(ref).to_pylist():
-            if planners is None or r["planner"] in planners:
-                rows.append({**r, "source": str(ref)})
-    found = sorted({r["planner"] for r in rows})
-    if len(found) < 2:
-        raise ValueError(
-            f"a survey compares planners, but {', '.join(sources)} hold grasps of "
-            f"{', '.join(found) or 'no planner'}"
-            + (f" (of those asked: {', '.join(planners)})" if planners else "")
-            + "; give grasps versions of at least two planners"
-        )
+    rows, found = _source_rows(store, sources, planners)
     pages, skipped = select_grasps(rows, per_planner)
     if not pages:
         raise ValueError("no object x hand has grasps of every planner: " + "; ".join(skipped))
