@@ -7,9 +7,10 @@ consent form with its CSRF token, then on every page reads the grasps in the ord
 (the checkboxes' order) and posts its choices, until the thank-you page.
 
 A :class:`Cohort` chooses each grasp independently with a probability per planner (a rater
-knows the key; people do not): ``{"a": 0.5, "b": 0.5}`` is the null control (no preference, so
-the paired test must find none), ``{"a": 0.7, "b": 0.3}`` a planted preference the analysis must
-recover. Draws come from one seeded generator per rater, in the order the grasps are shown.
+knows the key; people do not): ``{"a": 0.5, "b": 0.5}`` is the null control (no preference: the
+paired test finds one no more often than its level), ``{"a": 0.7, "b": 0.3}`` a planted
+preference the analysis must recover. Draws come from one seeded generator per rater, in the
+order the grasps are shown.
 """
 
 from __future__ import annotations
