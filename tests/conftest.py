@@ -11,6 +11,7 @@ import mlflow
 import pyarrow as pa
 import pytest
 
+from tests._cluster import tracking_server  # noqa: F401 (a fixture: the tests use it by name)
 from tests._helpers import make_glove_table
 from tests._warm import WarmStarter
 

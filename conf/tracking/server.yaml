@@ -1,4 +1,5 @@
-# MLflow tracking server shared by a team: start one with
-#   mlflow server --backend-store-uri sqlite:///$PWD/mlruns/mlflow.db --port 5000
-# then select it with tracking=server (or override tracking.uri=http://host:port).
-uri: http://127.0.0.1:5000
+# A shared MLflow tracking server: `scripts/tracking-server start` starts one on PostgreSQL at
+# http://127.0.0.1:5000 (see the README, "Tracking and the MLflow UI"). Select it with
+# tracking=server; for a server elsewhere set TASKGRASP_TRACKING_URI=http://host:port (or
+# override tracking.uri=...).
+uri: ${oc.env:TASKGRASP_TRACKING_URI,'http://127.0.0.1:5000'}
