@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import os
 import re
+import signal
 import subprocess
+import time
+import urllib.request
 from pathlib import Path
 
 import mlflow
@@ -219,3 +222,20 @@ def _group(pgid: int) -> list[int]:
         if fields[0] not in ("Z", "X") and int(fields[2]) == pgid:
             found.append(int(entry))
     return found
+
+
+def test_stop_after_the_server_process_was_killed_ends_its_workers(tmp_path):
+    with running_tracking_server(tmp_path) as server:
+        leader = int((server.state_dir / "mlflow.pid").read_text().split()[0])
+        workers = [p for p in _group(leader) if p != leader]
+        assert workers  # uvicorn serves in a process of its own
+        os.kill(leader, signal.SIGKILL)
+        while _alive(leader):
+            time.sleep(0.05)
+        assert urllib.request.urlopen(f"{server.uri}/health", timeout=10).read() == b"OK"
+        status = server.script("status")
+        assert status.returncode == 3
+        assert status.stdout.splitlines()[1] == "mlflow server: down"
+        stopped = server.script("stop")
+        assert stopped.stdout.startswith(f"mlflow server: stopped (pid {leader})\n")
+        assert _group(leader) == []
