@@ -20,6 +20,7 @@ import pytest
 
 from taskgrasp import paths
 from taskgrasp.data.manifest import Provenance
+from tests import _cluster
 from tests._cluster import running_tracking_server
 from tests._helpers import make_glove_table
 
@@ -239,3 +240,28 @@ def test_stop_after_the_server_process_was_killed_ends_its_workers(tmp_path):
         stopped = server.script("stop")
         assert stopped.stdout.startswith(f"mlflow server: stopped (pid {leader})\n")
         assert _group(leader) == []
+
+
+@pytest.mark.parametrize("require", [None, "1"])
+def test_no_postgres_skips_unless_the_cluster_is_required(tmp_path, monkeypatch, require):
+    message = "tracking-server: error: apt-get could not install postgresql (E: no network)\n"
+    calls = []
+
+    def script(*args, timeout=300):
+        calls.append(args[0])
+        return subprocess.CompletedProcess(args, _cluster.NO_POSTGRES, "", message)
+
+    monkeypatch.setattr(_cluster, "run_script", script)
+    if require is None:
+        monkeypatch.delenv(_cluster.REQUIRE_ENV, raising=False)
+    else:
+        monkeypatch.setenv(_cluster.REQUIRE_ENV, require)
+    expected = pytest.skip.Exception if require is None else pytest.fail.Exception
+    with pytest.raises(expected) as caught:
+        with _cluster.running_tracking_server(tmp_path):
+            pass
+    if require is None:
+        assert caught.value.msg == f"PostgreSQL is absent and cannot be installed: {message.strip()}"
+    else:
+        assert caught.value.msg == f"scripts/tracking-server start failed (4):\n{message}"
+    assert calls == ["start"]  # no settings file was written, so nothing to stop
