@@ -261,7 +261,8 @@ def test_no_postgres_skips_unless_the_cluster_is_required(tmp_path, monkeypatch,
         with _cluster.running_tracking_server(tmp_path):
             pass
     if require is None:
-        assert caught.value.msg == f"PostgreSQL is absent and cannot be installed: {message.strip()}"
+        reason = "PostgreSQL is absent and cannot be installed"
+        assert caught.value.msg == f"{reason}: {message.strip()}"
     else:
         assert caught.value.msg == f"scripts/tracking-server start failed (4):\n{message}"
     assert calls == ["start"]  # no settings file was written, so nothing to stop
