@@ -3,72 +3,19 @@
 from __future__ import annotations
 
 import os
-import shutil
-import subprocess
-import sys
 
 import mlflow
 import pyarrow as pa
 import pytest
 
 from tests._cluster import tracking_server  # noqa: F401 (a fixture: the tests use it by name)
-from tests._helpers import make_glove_table
+from tests._helpers import ExperimentRunner, make_glove_table
 from tests._warm import WarmStarter
 
 
 @pytest.fixture
 def glove_table() -> pa.Table:
     return make_glove_table()
-
-
-class ExperimentRunner:
-    """Runs ``experiments/<name>.py`` in a subprocess against stores under one folder.
-
-    Datasets go to ``<root>/datasets`` (:attr:`store`), MLflow to ``<root>/mlflow.db``
-    (:attr:`uri`, also set as this process's tracking URI so a test can search the runs), run
-    and sweep folders under ``<root>``: the project's own stores are never touched.
-
-    ``empty_store`` is a migrated MLflow database without runs, copied to ``<root>/mlflow.db``
-    so that each experiment test does not migrate its own (seconds of CPU each); without it the
-    first experiment creates the store itself. With ``starter`` (a
-    :class:`tests._warm.WarmStarter`) each experiment is a process forked from a server that
-    has imported MLflow and Hydra once, instead of a cold ``python -m`` (seconds each).
-    """
-
-    def __init__(self, root, empty_store=None, starter=None):
-        from taskgrasp.data.store import DatasetStore
-
-        self.root = root
-        self.starter = starter
-        self.store = DatasetStore(root / "datasets")
-        self.uri = f"sqlite:///{root / 'mlflow.db'}"
-        if empty_store is not None:  # a copy of a migrated, empty MLflow database
-            shutil.copyfile(empty_store, root / "mlflow.db")
-        self.env = dict(
-            os.environ, TASKGRASP_DATASETS=str(root / "datasets"), MLFLOW_TRACKING_URI=self.uri
-        )
-        mlflow.set_tracking_uri(self.uri)
-
-    def __call__(self, name: str, *overrides: str, check: bool = True):
-        """Run one experiment with Hydra overrides; with ``check``, fail on a non-zero exit."""
-        from taskgrasp import paths
-
-        # interpolated like the defaults in conf/common.yaml, so their resolution is exercised
-        folders = [
-            f"hydra.run.dir={self.root}/outputs/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-            f"hydra.sweep.dir={self.root}/multirun/${{experiment.name}}/${{now:%H-%M-%S-%f}}",
-        ]
-        if self.starter is not None and self.starter.accepts(self.env):
-            proc = self.starter.run(f"experiments.{name}", [*overrides, *folders], self.env, 600)
-        else:
-            proc = subprocess.run(
-                [sys.executable, "-m", f"experiments.{name}", *overrides, *folders],
-                cwd=paths.project_root(), env=self.env, capture_output=True, text=True,
-                timeout=600,
-            )  # fmt: skip
-        if check:
-            assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-        return proc
 
 
 @pytest.fixture(scope="session")

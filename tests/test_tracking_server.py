@@ -22,7 +22,7 @@ from taskgrasp import paths
 from taskgrasp.data.manifest import Provenance
 from tests import _cluster
 from tests._cluster import running_tracking_server
-from tests._helpers import make_glove_table
+from tests._helpers import ExperimentRunner, make_glove_table
 
 pytestmark = [pytest.mark.slow, pytest.mark.cluster]
 NAME = "glove_trajectories"
@@ -39,8 +39,6 @@ def server_run(tracking_server, tmp_path_factory, warm_starter):
     ``$MLFLOW_TRACKING_URI`` still names the runner's SQLite store, so the run reaching the
     server shows that ``tracking=server`` (``conf/tracking/server.yaml``) picked the URI.
     """
-    from tests.conftest import ExperimentRunner
-
     before = os.environ.get("MLFLOW_TRACKING_URI")
     runner = ExperimentRunner(tmp_path_factory.mktemp("server_run"), starter=warm_starter)
     runner.env["TASKGRASP_TRACKING_URI"] = tracking_server.uri
