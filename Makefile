@@ -8,7 +8,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 MLFLOW_DB := $(CURDIR)/mlruns/mlflow.db
 
-.PHONY: venv browser postgres test reproduce reproduce-quick report ui lint lock clean-outputs
+.PHONY: venv system-packages test reproduce reproduce-quick report ui lint lock clean-outputs
 
 $(STAMP): pyproject.toml requirements.lock
 	@$(PYTHON) -c 'import sys; assert sys.version_info >= (3, 11), "taskgrasp needs Python >= 3.11, found " + sys.version' 
@@ -26,35 +26,27 @@ venv: $(STAMP)
 # module's shared fixtures (simulations, plans) are mostly computed once, and moves tests to a
 # worker that runs out. Serially: make test PYTEST_ARGS='-p no:xdist'.
 PYTEST_ARGS ?= -n auto --maxprocesses=4 --dist worksteal
-test: $(STAMP) browser postgres
+test: $(STAMP) system-packages
 	$(BIN)/lint-imports
 	TASKGRASP_REQUIRE_BROWSER=1 TASKGRASP_REQUIRE_CLUSTER=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
 
-# The survey's browser test drives Debian's chromium with its chromedriver: installed from
-# Debian's packages when absent (as root, or with sudo); nothing is downloaded at test time.
-browser:
-	@if command -v chromium >/dev/null && command -v chromedriver >/dev/null; then :; \
+# Debian packages the tests need, installed when absent (as root, or with sudo): chromium and
+# chromium-driver for the survey's browser test, postgresql for the tracking server's tests
+# (they start a cluster of their own with its binaries). Nothing is downloaded at test time.
+system-packages:
+	@missing=""; \
+	command -v chromium >/dev/null || missing="$$missing chromium"; \
+	command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
+	ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1 || missing="$$missing postgresql"; \
+	if [ -z "$$missing" ]; then :; \
 	elif command -v apt-get >/dev/null; then \
-		echo "installing Debian's chromium and chromium-driver for the survey's browser test"; \
+		echo "installing Debian's$$missing for the tests"; \
 		SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
-		$$SUDO apt-get install -y -q chromium chromium-driver >/dev/null 2>&1 || \
+		$$SUDO apt-get install -y -q $$missing >/dev/null 2>&1 || \
 		{ $$SUDO apt-get update -q >/dev/null && \
-		  $$SUDO apt-get install -y -q chromium chromium-driver >/dev/null; }; \
-	else echo "taskgrasp: error: the browser test needs chromium and chromedriver; install them" \
-		"(Debian: apt-get install chromium chromium-driver)" >&2; exit 2; fi
-
-# The tracking server's tests (tests/test_tracking_server.py) start a PostgreSQL cluster of their
-# own with Debian's server binaries (/usr/lib/postgresql/*/bin): installed when absent.
-postgres:
-	@if ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1; then :; \
-	elif command -v apt-get >/dev/null; then \
-		echo "installing Debian's postgresql for the tracking server's tests"; \
-		SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
-		$$SUDO apt-get install -y -q postgresql >/dev/null 2>&1 || \
-		{ $$SUDO apt-get update -q >/dev/null && \
-		  $$SUDO apt-get install -y -q postgresql >/dev/null; }; \
-	else echo "taskgrasp: error: the tracking server's tests need PostgreSQL's server; install it" \
-		"(Debian: apt-get install postgresql)" >&2; exit 2; fi
+		  $$SUDO apt-get install -y -q $$missing >/dev/null; }; \
+	else echo "taskgrasp: error: the tests need$$missing (Debian package names); install them" >&2; \
+		exit 2; fi
 
 # The experiments of the main job, in order (make reproduce and make reproduce-quick run them all).
 MAIN_JOB := glove_summary benchmark_datasets coverage_curves benchmark_wrench motion_effort \
