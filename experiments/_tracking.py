@@ -59,6 +59,7 @@ from taskgrasp.data.store import DatasetStore
 PARENT_RUN_ENV = "TASKGRASP_MLFLOW_PARENT_RUN_ID"
 PARENT_RUN_FILE = ".mlflow_parent_run_id"
 LAUNCHER_ENV = "TASKGRASP_SWEEP_LAUNCHER"  # host:pid:start of the launcher
+JOB_TAG = "taskgrasp.sweep.job"  # a child run's job number in its sweep (hydra.job.num)
 _MAX_PARAM_VALUE = 6000  # MLflow's limit on a param value
 
 
@@ -849,6 +850,7 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
         **owner_tags(),
     }
     if parent:
+        tags[JOB_TAG] = str(hydra_cfg.job.num)
         _watch_launcher()
     run_name = f"{name} {' '.join(overrides)}".strip()[:250]
     with (

@@ -1,12 +1,33 @@
-# Sweeps on a Ray cluster (hydra/launcher=ray). Not used in CI. Needs, on every node:
-#   pip install hydra-ray-launcher ray
-# plus a server-backed MLflow store (tracking=server or MLFLOW_TRACKING_URI) and a dataset
-# store every node can read (TASKGRASP_DATASETS=s3://... or a shared folder). The sweep's
-# parent run id reaches the jobs through a file in the sweep folder, so keep hydra.sweep.dir on
-# a shared filesystem. Written without the plugin's schema so that it composes without Ray.
-_target_: hydra_plugins.hydra_ray_launcher.ray_launcher.RayLauncher
+# Sweeps on Ray (hydra/launcher=ray): hydra-ray-launcher's RayLauncher, subclassed in
+# hydra_plugins/taskgrasp_ray_launcher/ (Hydra's only place for launchers) and run by
+# experiments/_ray_launcher.py so that every job is waited for and a job whose Ray worker dies
+# ends FAILED (README: "Running sweeps on a cluster"). Every job is a child run of the sweep's
+# parent run, as with hydra/launcher=local. Checked against the plugin's schema
+# (hydra-ray-launcher's RayLauncherConf): no keys besides _target_ and ray.{init,remote}.
+#
+# Code and data: Ray runs each job in a worker with the node's Python, importing the project
+# from the launcher's checkout (put first on the workers' PYTHONPATH). On one machine that is
+# the same checkout and the same TASKGRASP_DATASETS; on several, every node needs the same
+# checkout at the same path and the same dataset store (a shared filesystem, or
+# TASKGRASP_DATASETS=s3://...), the same package versions (make venv on each), and the
+# tracking store on a server (tracking=server, scripts/tracking-server): a SQLite file is for
+# one machine. Jobs only read datasets: publish new versions from the coordinator (a single
+# run), never from a sweep's jobs, whose parallel publications would race for the next version.
+_target_: hydra_plugins.taskgrasp_ray_launcher.tracked_ray_launcher.TrackedRayLauncher
 ray:
   init:
-    address: null        # null = start a local Ray; "auto" or ray://host:10001 = a cluster
-  remote:
-    num_cpus: 1          # resources of one job (ray.remote options)
+    # null: start a Ray on this machine for the sweep (stopped at its end); auto: the cluster
+    # this node joined with `ray start`; host:port: the GCS address of `ray start --head`
+    address: null
+    runtime_env:
+      # Workers started by `ray start` have that shell's environment, not the launcher's: the
+      # launcher gives them MLFLOW_TRACKING_URI (the store of the parent run),
+      # TASKGRASP_DATASETS (its store), PYTHONPATH (its checkout first) and, when set,
+      # TASKGRASP_MLFLOW_PARENT_RUN_ID and TASKGRASP_ROOT. Variables here are added (and win).
+      env_vars: {}
+  remote:                # options of ray.remote for each job
+    num_cpus: 1          # cores one job holds (a job's own `workers` setting is on top)
+    # A job whose worker dies is not run again: Ray would re-run it silently, a second child
+    # run for the same overrides beside the dead one (and a job killed for a reason, e.g. out
+    # of memory, would be killed again); the launcher marks it FAILED and the sweep FAILED.
+    max_retries: 0
