@@ -90,6 +90,7 @@ class RayHead:
             "--node-ip-address=127.0.0.1", f"--port={self.port}",
             f"--num-cpus={self.num_cpus}", "--num-gpus=0", "--include-dashboard=false",
             f"--ray-client-server-port={free_port()}", f"--dashboard-port={free_port()}",
+            f"--dashboard-agent-listen-port={free_port()}",
             f"--temp-dir={self.temp_dir}",
         ]  # fmt: skip
         with open(self.log, "wb") as out:
@@ -124,10 +125,16 @@ class RayHead:
             grew = bool(children)
         return mine
 
-    def stop(self, timeout: float = 30.0) -> None:
-        """End the head: SIGTERM to ``ray start --block``, then SIGKILL what is left (by PID)."""
+    def stop(self, timeout: float = 30.0) -> set[int]:
+        """End the head: SIGTERM to ``ray start --block``, then SIGKILL what is left (by PID).
+
+        Returns
+        -------
+        set of int
+            PIDs of the head's processes still there after ``timeout`` s (empty: all ended).
+        """
         if self.proc is None:
-            return
+            return set()
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGTERM)
             try:
@@ -144,6 +151,7 @@ class RayHead:
                     pass
             time.sleep(0.2)
         self.proc = None
+        return left
 
     def __enter__(self) -> RayHead:
         return self.start()
