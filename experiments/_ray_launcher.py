@@ -140,10 +140,12 @@ def wait(idx: int, overrides: list[str], sweep_config: DictConfig, ref) -> JobRe
 
 
 def fail_job_runs(parent_id: str | None, job: int, reason: str) -> list[str]:
-    """Set FAILED the child runs of job ``job`` of the sweep ``parent_id`` not yet FINISHED.
+    """Set FAILED the child runs of job ``job`` of the sweep ``parent_id`` still RUNNING.
 
     A run already set KILLED by :func:`experiments._tracking.reap_runs` (another job on the
-    same host saw its process gone) is set FAILED too: the launcher knows why it ended.
+    same host saw its process gone) is set FAILED too: the launcher knows why it ended. A run
+    that ended itself (FINISHED, or FAILED with its own error, e.g. a job that exited with
+    ``taskgrasp: error: ...``, which Ray reports as a crashed worker) is left as it is.
 
     Returns
     -------
@@ -160,7 +162,7 @@ def fail_job_runs(parent_id: str | None, job: int, reason: str) -> list[str]:
     )
     failed = []
     for run in runs:
-        if run.info.status != "FINISHED":
+        if run.info.status in ("RUNNING", "KILLED"):
             client.set_tag(run.info.run_id, "taskgrasp.error", reason[:5000])
             client.set_terminated(run.info.run_id, "FAILED")
             failed.append(run.info.run_id)
