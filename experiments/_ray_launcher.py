@@ -41,9 +41,11 @@ from taskgrasp import paths
 
 log = logging.getLogger(__name__)
 
-#: Variables copied from the launcher's environment into the workers' when set: the sweep's
-#: parent run (also in the sweep folder's marker file) and the project root.
-FORWARDED = (PARENT_RUN_ENV, "TASKGRASP_ROOT")
+#: Prefixes of the launcher's environment variables copied into the workers': the project's
+#: (the sweep's parent run, also in the sweep folder's marker file; ``TASKGRASP_ROOT``;
+#: ``TASKGRASP_TRACKING_URI``, read by ``tracking=server`` where the job's config is resolved,
+#: in the worker) and MLflow's (its tracking URI and credentials).
+FORWARDED = ("TASKGRASP_", "MLFLOW_")
 #: Ray's default object store on a local Ray (``address: null``) is 30 % of the memory; a sweep
 #: passes configs and JobReturns only. Not set when joining a cluster (Ray refuses it there).
 _LOCAL_OBJECT_STORE = 78_643_200
@@ -58,10 +60,10 @@ def worker_env() -> dict[str, str]:
 
     ``MLFLOW_TRACKING_URI`` is the store the sweep's parent run is in, ``TASKGRASP_DATASETS``
     the launcher's dataset store, ``PYTHONPATH`` starts with the launcher's checkout (on a
-    cluster: the same path on every node, e.g. a shared filesystem), and :data:`FORWARDED`
-    are copied when set.
+    cluster: the same path on every node, e.g. a shared filesystem), and the variables named
+    by :data:`FORWARDED` are copied.
     """
-    env = {name: os.environ[name] for name in FORWARDED if os.environ.get(name)}
+    env = {k: v for k, v in os.environ.items() if k.startswith(FORWARDED) and v}
     env["MLFLOW_TRACKING_URI"] = mlflow.get_tracking_uri()
     env.setdefault("TASKGRASP_DATASETS", paths.datasets_root())
     path = [str(paths.project_root()), *os.environ.get("PYTHONPATH", "").split(os.pathsep)]

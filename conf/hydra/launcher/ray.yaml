@@ -22,8 +22,9 @@ ray:
     runtime_env:
       # Workers started by `ray start` have that shell's environment, not the launcher's: the
       # launcher gives them MLFLOW_TRACKING_URI (the store of the parent run),
-      # TASKGRASP_DATASETS (its store), PYTHONPATH (its checkout first) and, when set,
-      # TASKGRASP_MLFLOW_PARENT_RUN_ID and TASKGRASP_ROOT. Variables here are added (and win).
+      # TASKGRASP_DATASETS (its store), PYTHONPATH (its checkout first) and its other
+      # TASKGRASP_* and MLFLOW_* variables (the parent run's id, TASKGRASP_TRACKING_URI, ...).
+      # Variables here are added (and win).
       env_vars: {}
   remote:                # options of ray.remote for each job
     num_cpus: 1          # cores one job holds (a job's own `workers` setting is on top)
