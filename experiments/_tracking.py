@@ -5,7 +5,9 @@
 - A multirun is one parent run (made by :class:`MlflowSweepCallback` in the launching process)
   with one child run per job. The parent's id reaches the jobs through the environment (which
   joblib's worker processes inherit) and a file in the sweep folder (for launchers whose
-  workers start elsewhere but share the filesystem, as on SLURM or a Ray cluster).
+  workers start elsewhere but share the filesystem, as on SLURM or a Ray cluster). A child
+  run is tagged with its job number (``taskgrasp.sweep.job``), by which the Ray launcher
+  (:mod:`experiments._ray_launcher`) sets FAILED the run of a job whose worker died.
 - Every run logs the resolved config as flattened params and as YAML, tags for the experiment,
   the code commit and each dataset used (name@version, digest, source), and its datasets as
   run inputs carrying the manifest's digest.
