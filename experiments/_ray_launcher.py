@@ -32,7 +32,7 @@ from typing import Any
 import mlflow
 from hydra.core.singleton import Singleton
 from hydra.core.utils import JobReturn, JobStatus, configure_log, filter_overrides, setup_globals
-from hydra_plugins.hydra_ray_launcher._launcher_util import launch_job_on_ray, start_ray
+from hydra_plugins.hydra_ray_launcher._launcher_util import launch_job_on_ray
 from hydra_plugins.hydra_ray_launcher.ray_launcher import RayLauncher
 from omegaconf import DictConfig, OmegaConf, open_dict
 
@@ -71,7 +71,20 @@ def worker_env() -> dict[str, str]:
     return env
 
 
-def init_config(init_cfg: DictConfig | None) -> DictConfig:
+def start_ray(init: dict[str, Any]) -> None:
+    """``ray.init(**init)`` unless Ray is up; logs the address and the variables' names only
+    (not their values: a tracking URI or MLflow's variables may hold credentials)."""
+    import ray
+
+    if ray.is_initialized():
+        log.info("Ray is already running")
+        return
+    names = ", ".join(sorted(init.get("runtime_env", {}).get("env_vars", {})))
+    log.info(f"ray.init(address={init.get('address')!r}); the workers get {names}")
+    ray.init(**init)
+
+
+def init_config(init_cfg: DictConfig | None) -> dict[str, Any]:
     """``ray.init``'s arguments: the config's, with :func:`worker_env` in the job's
     ``runtime_env.env_vars`` (the config's variables win) and a small object store for a local
     Ray."""
@@ -81,7 +94,7 @@ def init_config(init_cfg: DictConfig | None) -> DictConfig:
     init["runtime_env"] = runtime_env
     if init.get("address") is None:
         init.setdefault("object_store_memory", _LOCAL_OBJECT_STORE)
-    return OmegaConf.create(init)
+    return init
 
 
 def launch(

@@ -31,7 +31,7 @@ def test_workers_get_the_store_the_datasets_the_checkout_and_the_project_variabl
     init = _ray_launcher.init_config(
         OmegaConf.create({"address": "auto", "runtime_env": {"env_vars": {"EXTRA": "1"}}})
     )
-    assert OmegaConf.to_container(init) == {
+    assert init == {
         "address": "auto",
         "runtime_env": {
             "env_vars": {
@@ -49,11 +49,9 @@ def test_workers_get_the_store_the_datasets_the_checkout_and_the_project_variabl
 def test_a_local_ray_gets_a_small_object_store_and_config_variables_win(clean_env):
     clean_env.setenv("TASKGRASP_DATASETS", "/shared/datasets")
     mlflow.set_tracking_uri("http://127.0.0.1:5000")
-    init = OmegaConf.to_container(
-        _ray_launcher.init_config(
-            OmegaConf.create({"address": None, "runtime_env": {"env_vars": {
-                "TASKGRASP_DATASETS": "/elsewhere"}}})
-        )
+    init = _ray_launcher.init_config(
+        OmegaConf.create({"address": None, "runtime_env": {"env_vars": {
+            "TASKGRASP_DATASETS": "/elsewhere"}}})
     )  # fmt: skip
     assert init["object_store_memory"] == 78_643_200
     assert init["runtime_env"]["env_vars"]["TASKGRASP_DATASETS"] == "/elsewhere"
