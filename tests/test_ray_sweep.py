@@ -54,7 +54,8 @@ def ray_head(tmp_path_factory):
 def tracking_uri(tmp_path, empty_mlflow_store):
     """The MLflow store of the sweep: a SQLite file under ``tmp_path`` (a copy of an empty one).
 
-    For the PostgreSQL-backed server: take ``tracking_server`` and return its ``.uri``.
+    For the PostgreSQL-backed server: take ``tracking_server`` and return its ``.uri`` (the
+    tests pick their sweep's runs by the launcher's PID, so a shared store is fine).
     """
     shutil.copyfile(empty_mlflow_store, tmp_path / "mlflow.db")
     return f"sqlite:///{tmp_path / 'mlflow.db'}"
@@ -98,12 +99,22 @@ def _finish(proc: subprocess.Popen, tmp_path) -> tuple[int, str]:
     return code, (tmp_path / "sweep.log").read_text(errors="replace")
 
 
-def _runs(tracking_uri):
+def _runs(tracking_uri, launcher: subprocess.Popen):
+    """The parent runs made by ``launcher`` (its PID) and their children, by job number.
+
+    Runs of other sweeps in the same store (a shared tracking server) are left out.
+    """
     mlflow.set_tracking_uri(tracking_uri)
     runs = mlflow.search_runs(experiment_names=["planner_comparison"], output_format="list")
-    parents = [r for r in runs if r.data.tags.get("taskgrasp.sweep") == "parent"]
-    children = [r for r in runs if r.data.tags.get("taskgrasp.sweep") == "child"]
-    assert len(parents) + len(children) == len(runs)
+    parents = [
+        r
+        for r in runs
+        if r.data.tags.get("taskgrasp.sweep") == "parent"
+        and r.data.tags.get("taskgrasp.pid") == str(launcher.pid)
+    ]
+    ids = {r.info.run_id for r in parents}
+    children = [r for r in runs if r.data.tags.get("mlflow.parentRunId") in ids]
+    assert {r.data.tags["taskgrasp.sweep"] for r in children} <= {"child"}
     return parents, sorted(children, key=lambda r: int(r.data.tags["taskgrasp.sweep.job"]))
 
 
@@ -115,9 +126,10 @@ def _artifacts(client, run_id, path=None):
 def test_ray_sweep_gives_one_parent_and_four_finished_children(
     ray_head, tracking_uri, store, tmp_path
 ):
-    code, log = _finish(_sweep(ray_head, tracking_uri, store, tmp_path), tmp_path)
+    proc = _sweep(ray_head, tracking_uri, store, tmp_path)
+    code, log = _finish(proc, tmp_path)
     assert code == 0, log[-4000:]
-    (parent,), children = _runs(tracking_uri)
+    (parent,), children = _runs(tracking_uri, proc)
     assert parent.info.status == "FINISHED"
     assert [c.info.status for c in children] == ["FINISHED"] * 4
     assert [c.data.tags["taskgrasp.sweep.job"] for c in children] == ["0", "1", "2", "3"]
@@ -168,7 +180,8 @@ def test_a_killed_ray_worker_fails_its_job_and_the_sweep_the_others_finish(
     os.kill(int(pid), signal.SIGKILL)
     code, log = _finish(proc, tmp_path)
     assert code == 1, log[-4000:]
-    (parent,), children = _runs(tracking_uri)
+    (parent,), children = _runs(tracking_uri, proc)
+    assert not [r for r in children if r.info.status == "RUNNING"]
     status = {c.data.tags["taskgrasp.sweep.job"]: c.info.status for c in children}
     assert status == {"0": "FINISHED", "1": "FAILED", "2": "FINISHED", "3": "FINISHED"}
     assert parent.info.status == "FAILED"
