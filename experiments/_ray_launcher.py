@@ -141,7 +141,7 @@ def wait(idx: int, overrides: list[str], sweep_config: DictConfig, ref) -> JobRe
         first = (str(err).strip().splitlines() or [""])[0][:300]
         reason = f"its Ray task failed: {type(err).__name__}: {first}"
         runs = fail_job_runs(os.environ.get(PARENT_RUN_ENV), idx, reason)
-        where = f"run {', '.join(runs)} set FAILED" if runs else "it had no run yet"
+        where = f"run {', '.join(runs)} set FAILED" if runs else "no run of it was left running"
         message = f"sweep job #{idx} ({' '.join(overrides)}): {reason} ({where})"
         log.error(message)
         return JobReturn(
