@@ -5,7 +5,9 @@
 - A multirun is one parent run (made by :class:`MlflowSweepCallback` in the launching process)
   with one child run per job. The parent's id reaches the jobs through the environment (which
   joblib's worker processes inherit) and a file in the sweep folder (for launchers whose
-  workers start elsewhere but share the filesystem, as on SLURM or a Ray cluster).
+  workers start elsewhere but share the filesystem, as on SLURM or a Ray cluster). A child
+  run is tagged with its job number (``taskgrasp.sweep.job``), by which the Ray launcher
+  (:mod:`experiments._ray_launcher`) sets FAILED the run of a job whose worker died.
 - Every run logs the resolved config as flattened params and as YAML, tags for the experiment,
   the code commit and each dataset used (name@version, digest, source), and its datasets as
   run inputs carrying the manifest's digest.
@@ -59,6 +61,7 @@ from taskgrasp.data.store import DatasetStore
 PARENT_RUN_ENV = "TASKGRASP_MLFLOW_PARENT_RUN_ID"
 PARENT_RUN_FILE = ".mlflow_parent_run_id"
 LAUNCHER_ENV = "TASKGRASP_SWEEP_LAUNCHER"  # host:pid:start of the launcher
+JOB_TAG = "taskgrasp.sweep.job"  # a child run's job number in its sweep (hydra.job.num)
 _MAX_PARAM_VALUE = 6000  # MLflow's limit on a param value
 
 
@@ -849,6 +852,7 @@ def tracked_run(cfg: DictConfig) -> Iterator[TrackedRun]:
         **owner_tags(),
     }
     if parent:
+        tags[JOB_TAG] = str(hydra_cfg.job.num)
         _watch_launcher()
     run_name = f"{name} {' '.join(overrides)}".strip()[:250]
     with (
