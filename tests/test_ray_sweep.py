@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import io
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -51,14 +50,11 @@ def ray_head(tmp_path_factory):
 
 
 @pytest.fixture
-def tracking_uri(tmp_path, empty_mlflow_store):
-    """The MLflow store of the sweep: a SQLite file under ``tmp_path`` (a copy of an empty one).
-
-    For the PostgreSQL-backed server: take ``tracking_server`` and return its ``.uri`` (the
-    tests pick their sweep's runs by the launcher's PID, so a shared store is fine).
-    """
-    shutil.copyfile(empty_mlflow_store, tmp_path / "mlflow.db")
-    return f"sqlite:///{tmp_path / 'mlflow.db'}"
+def tracking_uri(tracking_server):
+    """The MLflow store of the sweep: the PostgreSQL-backed tracking server on loopback
+    (``tests._cluster``; the tests pick their sweep's runs by the launcher's PID, so the
+    server's other runs do not matter)."""
+    return tracking_server.uri
 
 
 @pytest.fixture
