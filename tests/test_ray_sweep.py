@@ -12,10 +12,13 @@ from __future__ import annotations
 
 import io
 import os
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import mlflow
 import pandas as pd
@@ -42,11 +45,18 @@ SWEEP = [
 
 
 @pytest.fixture(scope="module")
-def ray_head(tmp_path_factory):
-    """A Ray head on 127.0.0.1 with 2 CPUs for this module; stopped with all it started."""
-    head = RayHead(tmp_path_factory.mktemp("ray"), num_cpus=2).start()
+def ray_head():
+    """A Ray head on 127.0.0.1 with 2 CPUs for this module; stopped with all it started.
+
+    Its folder is a short one in /tmp, not pytest's: Ray's Unix socket paths must stay under
+    107 bytes, and pytest's folders under xdist (``.../pytest-N/popen-gwK/ray0/``) are too long.
+    """
+    folder = tempfile.mkdtemp(prefix="tgray-", dir="/tmp")
+    head = RayHead(Path(folder), num_cpus=2).start()
     yield head
-    assert head.stop() == set()  # no process of the head is left
+    left = head.stop()
+    shutil.rmtree(folder, ignore_errors=True)
+    assert left == set()  # no process of the head is left
 
 
 @pytest.fixture
