@@ -21,10 +21,10 @@ import mlflow
 import pytest
 
 from taskgrasp import paths
-from taskgrasp.planning import plan
 from taskgrasp.planning.dataset import save_grasps
 from taskgrasp.survey.build import build_survey, load_key
 from taskgrasp.survey.db import response_rows
+from tests.survey._plans import plan_both
 
 CHROMIUM, CHROMEDRIVER = shutil.which("chromium"), shutil.which("chromedriver")
 ARTIFACTS = paths.project_root() / "test-artifacts" / "survey"
@@ -65,12 +65,7 @@ def _browser():
 def survey(experiment):
     """A survey of two planners on two objects, published in the test's store."""
     store = experiment.store
-    results = []
-    for obj in ("mug", "banana"):
-        results.append(plan(obj, "barrett", grasp_type="power", planner="thumb_grid",
-                            max_labels=1, top_n=1, store=store))  # fmt: skip
-        results.append(plan(obj, "barrett", grasp_type=None, planner="graspit_sa", budget=40,
-                            top_n=1, store=store))  # fmt: skip
+    results = plan_both(store, "mug") + plan_both(store, "banana")
     source = save_grasps(store, results, name="browser_grasps")
     built = build_survey(store, [source.ref], name="browser")
     assert built.pages == 2 and built.grasps == 4

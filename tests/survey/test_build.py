@@ -13,6 +13,7 @@ from taskgrasp.models.objects import get_object
 from taskgrasp.planning import plan
 from taskgrasp.planning.dataset import save_grasps
 from taskgrasp.survey.build import build_survey, load_key
+from tests.survey._plans import plan_both
 
 PLANNERS = ("thumb_grid", "graspit_sa")
 
@@ -21,12 +22,7 @@ PLANNERS = ("thumb_grid", "graspit_sa")
 def planned(tmp_path_factory):
     """A store with grasps of two planners on the mug (two each), and of one on the banana."""
     store = DatasetStore(tmp_path_factory.mktemp("survey") / "datasets")
-    mug = [
-        plan("mug", "barrett", grasp_type="power", planner="thumb_grid", max_labels=1, top_n=2,
-             store=store),
-        plan("mug", "barrett", grasp_type=None, planner="graspit_sa", budget=60, top_n=2,
-             store=store),
-    ]  # fmt: skip
+    mug = plan_both(store, "mug", top_n=2, budget=60)
     banana = plan("banana", "barrett", grasp_type=None, planner="graspit_sa", budget=30,
                   top_n=1, store=store)  # fmt: skip
     assert all(r.grasps for r in mug) and banana.grasps

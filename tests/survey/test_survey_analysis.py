@@ -9,21 +9,15 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from taskgrasp.planning import plan
 from taskgrasp.planning.dataset import save_grasps
+from tests.survey._plans import plan_both
 
 pytestmark = pytest.mark.slow
 
 
 def test_scripted_cohorts_through_the_app_give_their_planted_rates(experiment):
     store = experiment.store
-    results = [
-        plan("mug", "barrett", grasp_type="power", planner="thumb_grid", max_labels=1, top_n=1,
-             store=store),
-        plan("mug", "barrett", grasp_type=None, planner="graspit_sa", budget=40, top_n=1,
-             store=store),
-    ]  # fmt: skip
-    save_grasps(store, results, name="comparison_grasps")
+    save_grasps(store, plan_both(store, "mug"), name="comparison_grasps")
     experiment(
         "survey_analysis",
         "survey.first=thumb_grid",
