@@ -165,10 +165,10 @@ def _url(database_url: str | Path) -> sa.URL:
     except ArgumentError as e:
         raise ValueError(
             f"survey database: {text!r} is neither a SQLAlchemy URL (e.g. "
-            "sqlite:///survey.db, postgresql+psycopg://user@host/db) nor a file path"
+            "sqlite:///survey.db, postgresql://user@host/db) nor a file path"
         ) from e
-    if url.drivername == "postgresql":  # the driver we name below, not psycopg2
-        url = url.set(drivername="postgresql+psycopg")
+    if url.drivername == "postgresql":  # pg8000 comes with taskgrasp; SQLAlchemy's default does not
+        url = url.set(drivername="postgresql+pg8000")
     return url
 
 
@@ -179,7 +179,8 @@ def engine_for(database_url: str | Path, *, create: bool = True) -> Engine:
     ----------
     database_url
         A SQLAlchemy URL (``sqlite:///path.db``, ``postgresql://user@host/db``, ...) or the
-        path of a SQLite file. A bare ``postgresql://`` URL uses psycopg (version 3).
+        path of a SQLite file. A bare ``postgresql://`` URL uses pg8000 (installed with taskgrasp);
+        ``postgresql+psycopg://`` names psycopg 3 instead.
     create
         Create a missing SQLite file (and its folder) and missing tables. Without it a
         SQLite file that does not exist is an error.
@@ -206,8 +207,8 @@ def engine_for(database_url: str | Path, *, create: bool = True) -> Engine:
         if url.get_backend_name() == "postgresql":
             raise ValueError(
                 f"survey database {url.render_as_string(hide_password=True)}: the PostgreSQL "
-                f"driver is not installed ({e}); install it with `pip install psycopg[binary]` "
-                "and use a postgresql:// or postgresql+psycopg:// URL"
+                f"driver is not installed ({e}); use postgresql:// (pg8000, installed with "
+                "taskgrasp), or install it (psycopg: `pip install psycopg[binary]`)"
             ) from e
         raise ValueError(
             f"survey database {url.render_as_string(hide_password=True)}: its driver is not "

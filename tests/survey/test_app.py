@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import re
+import secrets
 import struct
 import zlib
 from datetime import UTC, datetime, timedelta
@@ -504,15 +505,40 @@ def test_items_are_checked(db_url):
 
 
 def test_database_urls(tmp_path):
-    if importlib.util.find_spec("psycopg") is None:
+    if importlib.util.find_spec("psycopg") is None:  # a driver named but not installed
         with pytest.raises(ValueError, match=r"pip install psycopg\[binary\]"):
-            create_app(ITEMS, survey=SURVEY, database_url="postgresql://someone@localhost/survey")
+            create_app(ITEMS, survey=SURVEY, database_url="postgresql+psycopg://a@localhost/s")
     path = tmp_path / "sub" / "plain.db"  # a plain path is a SQLite file, its folder made
     app = create_app(ITEMS, survey=SURVEY, database_url=str(path))
     start(app.test_client())
     assert path.exists() and db.response_rows(str(path), SURVEY) == []
     with pytest.raises(ValueError, match="no SQLite file"):
         db.response_rows(str(tmp_path / "missing.db"), SURVEY)
+
+
+@pytest.mark.slow
+@pytest.mark.cluster
+def test_a_postgresql_database_holds_the_same_rows(tracking_server):
+    """A bare ``postgresql://`` URL (driver pg8000) on the tracking server's PostgreSQL, in a
+    database of its own: the same walk-through gives the same rows as on SQLite."""
+    name = f"survey_{secrets.token_hex(4)}"
+    conn = tracking_server.connect()
+    conn.autocommit = True
+    conn.cursor().execute(f'CREATE DATABASE "{name}"')
+    conn.close()
+    url = sa.make_url(tracking_server.db_url).set(drivername="postgresql", database=name)
+    url = url.render_as_string(hide_password=False)
+    app = create_app(ITEMS, survey=SURVEY, database_url=url, secret_key=b"k" * 32)
+    client = app.test_client()
+    pid = start(client)
+    html, page, ids = open_page(client, 1)
+    r = client.post("/page/1", data={"csrf_token": csrf(html), "selected": [ids[0]]})
+    assert r.status_code == 303
+    assert client.post("/page/1", data={"csrf_token": csrf(html)}).status_code == 409
+    rows = db.response_rows(url, SURVEY)
+    got = [(r["participant"], r["page"], r["grasp_id"], r["position"], r["selected"]) for r in rows]
+    assert got == [(pid, page, ids[0], 0, True), (pid, page, ids[1], 1, False)]
+    app.extensions["taskgrasp_survey"].engine.dispose()
 
 
 def test_a_random_secret_key_per_app(db_url):
