@@ -43,9 +43,8 @@ import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
 from experiments._tracking import tracked_run
+from taskgrasp.survey.analysis import DISSERTATION_PCT
 
-#: Dissertation 6.4.2 (Fig. 46-47): share of the 13 participants' choices, ours vs GraspIt!.
-SURVEY = {"barrett": (92.31, 5.77), "shadow": (85.77, 10.38)}
 #: Columns of the ``plans`` table (those of the best grasp are NaN when a plan found none).
 COLUMNS = [
     "hand",
@@ -330,7 +329,7 @@ def summarise(table: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (hand, planner), g in table.groupby(["hand", "planner"], sort=False):
         f = g[g["found"]]
-        ours, theirs = SURVEY.get(hand, (math.nan, math.nan))
+        ours, theirs = DISSERTATION_PCT.get(hand, (math.nan, math.nan))
         rows.append(
             {
                 "hand": hand,

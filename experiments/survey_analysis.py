@@ -29,17 +29,20 @@ from omegaconf import DictConfig, OmegaConf
 
 from experiments._tracking import tracked_run
 
-#: Dissertation 6.4.2 (Figs. 46-47): share of the 13 participants' choices, ours vs GraspIt!.
-DISSERTATION = {"barrett": (92.31, 5.77), "shadow": (85.77, 10.38)}
-
 
 def analyse(df: pd.DataFrame, first: str, second: str) -> dict[str, pd.DataFrame]:
     """Every table of one set of responses (see :mod:`taskgrasp.survey.analysis`)."""
-    from taskgrasp.survey.analysis import agreement, paired_test, position_bias, selection_rates
+    from taskgrasp.survey.analysis import (
+        DISSERTATION_PCT,
+        agreement,
+        paired_test,
+        position_bias,
+        selection_rates,
+    )
 
     rates = selection_rates(df)
-    reference = {(h, first): v[0] for h, v in DISSERTATION.items()}
-    reference |= {(h, second): v[1] for h, v in DISSERTATION.items()}
+    reference = {(h, first): v[0] for h, v in DISSERTATION_PCT.items()}
+    reference |= {(h, second): v[1] for h, v in DISSERTATION_PCT.items()}
     pairs = zip(rates["hand"], rates["planner"], strict=True)
     rates["dissertation_pct"] = [reference.get(pair, float("nan")) for pair in pairs]
     by_position, position_tests = position_bias(df)

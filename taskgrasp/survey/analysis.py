@@ -25,6 +25,7 @@ import pandas as pd
 from scipy import stats
 
 __all__ = [
+    "DISSERTATION_PCT",
     "agreement",
     "fleiss_kappa",
     "paired_test",
@@ -32,6 +33,10 @@ __all__ = [
     "selection_rates",
     "wilson",
 ]
+
+#: Dissertation 6.4.2 (Figs. 46-47): % of the 13 participants' choices per hand, (its
+#: thumb-constrained planner, GraspIt!). A reference beside results, never a target.
+DISSERTATION_PCT = {"barrett": (92.31, 5.77), "shadow": (85.77, 10.38)}
 
 
 def wilson(k: int, n: int, confidence: float = 0.95) -> tuple[float, float]:

@@ -20,13 +20,12 @@ import os
 import secrets
 from pathlib import Path
 
-from sqlalchemy.engine import make_url
-
 from taskgrasp.data.store import DatasetStore
 
 from .app import create_app, serve
 from .build import build_survey
-from .export import SOURCES, export_responses, public_url
+from .db import parse_url, public_url
+from .export import SOURCES, export_responses
 
 __all__ = ["add_survey_parser"]
 
@@ -60,7 +59,7 @@ def secret_key(database_url: str, key_file: str | None) -> bytes:
     if os.environ.get(SECRET_ENV):
         return os.environ[SECRET_ENV].encode()
     if key_file is None:
-        url = make_url(database_url)
+        url = parse_url(database_url)
         if url.get_backend_name() != "sqlite" or not url.database:
             raise ValueError(
                 f"set ${SECRET_ENV} or --secret-key-file for a non-SQLite "

@@ -155,8 +155,9 @@ class Response(Base):
     submitted_at: Mapped[datetime] = mapped_column(UTCDateTime())
 
 
-def _url(database_url: str | Path) -> sa.URL:
-    """``database_url`` as a SQLAlchemy URL: a string without ``://`` is a SQLite file path."""
+def parse_url(database_url: str | Path) -> sa.URL:
+    """``database_url`` as a SQLAlchemy URL: a string without ``://`` is a SQLite file path, a
+    bare ``postgresql://`` uses pg8000."""
     text = str(database_url)
     if "://" not in text:
         return sa.URL.create("sqlite", database=str(Path(text).expanduser().resolve()))
@@ -170,6 +171,11 @@ def _url(database_url: str | Path) -> sa.URL:
     if url.drivername == "postgresql":  # pg8000 comes with taskgrasp; SQLAlchemy's default does not
         url = url.set(drivername="postgresql+pg8000")
     return url
+
+
+def public_url(database_url: str | Path) -> str:
+    """The database's URL with its password (if any) masked, for logs and provenance."""
+    return parse_url(database_url).render_as_string(hide_password=True)
 
 
 def engine_for(database_url: str | Path, *, create: bool = True) -> Engine:
@@ -191,7 +197,7 @@ def engine_for(database_url: str | Path, *, create: bool = True) -> Engine:
         For a URL that cannot be parsed, a database driver that is not installed, or (without
         ``create``) a SQLite file that does not exist.
     """
-    url = _url(database_url)
+    url = parse_url(database_url)
     sqlite_file = url.get_backend_name() == "sqlite" and url.database not in (None, "", ":memory:")
     if sqlite_file:
         path = Path(url.database)

@@ -12,24 +12,18 @@ which database (its URL without a password).
 from __future__ import annotations
 
 import pyarrow as pa
-from sqlalchemy.engine import make_url
 
 from taskgrasp import paths
 from taskgrasp.data.manifest import Provenance
 from taskgrasp.data.schemas import SURVEY_RESPONSES
 
 from .build import SURVEY_VERSION, load_key
-from .db import response_rows
+from .db import public_url, response_rows
 
-__all__ = ["SOURCES", "export_responses", "public_url"]
+__all__ = ["SOURCES", "export_responses"]
 
 #: Where survey responses come from: people, or scripted raters (labelled SYNTHETIC).
 SOURCES = ("recorded", "synthetic")
-
-
-def public_url(database_url: str) -> str:
-    """``database_url`` with its password (if any) masked, for logs and provenance."""
-    return make_url(database_url).render_as_string(hide_password=True)
 
 
 def export_responses(
