@@ -128,7 +128,13 @@ def launch(
                 Singleton.get_state(),
             )
         submitted.append((idx, list(overrides), sweep_config, ref))
-    return [wait(*job) for job in submitted]
+    results = [wait(*job) for job in submitted]
+    # A job that started after a crash may have reaped the dead job's run (KILLED) while it was
+    # being set FAILED; now that no job of this sweep runs, settle those runs as FAILED.
+    for (idx, *_), result in zip(submitted, results, strict=True):
+        if isinstance(result._return_value, RayJobFailed):
+            fail_job_runs(os.environ.get(PARENT_RUN_ENV), idx, str(result._return_value))
+    return results
 
 
 def wait(idx: int, overrides: list[str], sweep_config: DictConfig, ref) -> JobReturn:

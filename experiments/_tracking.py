@@ -319,9 +319,14 @@ def _owner_alive(tags: dict[str, str]) -> bool:
     return not (start and recorded) or start == recorded
 
 
-def _terminate(client, run_id: str, status: str, reason: str) -> None:
+def _terminate(client, run_id: str, status: str, reason: str) -> bool:
+    """End a run found RUNNING with ``status``; False when it ended meanwhile (e.g. a launcher
+    set it FAILED after the search that found it): its own status then stands."""
+    if client.get_run(run_id).info.status != "RUNNING":
+        return False
     client.set_tag(run_id, REAPED_TAG, reason[:5000])
     client.set_terminated(run_id, status, end_time=int(time.time() * 1000))
+    return True
 
 
 def reap_runs(client=None) -> list[str]:
@@ -351,12 +356,12 @@ def reap_runs(client=None) -> list[str]:
     for run in running:
         if not _owner_alive(run.data.tags):
             pid = run.data.tags.get(PID_TAG)
-            _terminate(
+            if _terminate(
                 client, run.info.run_id, "KILLED",
                 f"process {pid} on {host} ended without closing the run; "
                 f"reaped at {stamp} by process {os.getpid()}",
-            )  # fmt: skip
-            reaped.append(run.info.run_id)
+            ):  # fmt: skip
+                reaped.append(run.info.run_id)
     if reaped:
         print(
             f"taskgrasp: set {len(reaped)} run(s) left RUNNING by dead processes to KILLED: "
