@@ -106,7 +106,8 @@ def test_the_backend_store_is_postgresql(server_run, tracking_server):
         assert cursor.fetchone()[0] == "127.0.0.1"
         cursor.execute("SELECT tablename FROM pg_tables WHERE schemaname = 'public'")
         assert MLFLOW_TABLES <= {row[0] for row in cursor.fetchall()}
-        cursor.execute("SELECT status, name FROM runs")
+        # the server is shared by the session's cluster tests (e.g. the Ray sweeps): this run's row
+        cursor.execute("SELECT status, name FROM runs WHERE run_uuid = %s", (run.info.run_id,))
         assert list(cursor.fetchall()) == [["FINISHED", run.info.run_name]]
         cursor.execute(
             "SELECT key, value FROM latest_metrics WHERE run_uuid = %s ORDER BY key",
